@@ -1,1 +1,130 @@
-//! stiffness
+//! Mesh stiffness models: the [`MeshStiffness`] trait and its implementations.
+//!
+//! Each flank reads the stiffness at its own phase angle (drive `theta_d = theta_p`, coast
+//! `theta_c = phi_c - theta_p`, see [`GearGeometry::flank_angle`](crate::GearGeometry::flank_angle)),
+//! which is what makes a time-varying mesh asymmetric: at the same pinion angle one flank can
+//! be in double-tooth contact and the other in single-tooth contact.
+//!
+//! | model | stiffness |
+//! |---|---|
+//! | [`ConstantStiffness`] | time-invariant, `K_mean = K_d (sigma - 1) + K_s (2 - sigma)` (paper eq. 16) |
+//! | [`RectangularStiffness`] | `K_d` in the double-tooth zone, `K_s` in the single-tooth zone |
+//! | [`TabulatedStiffness`] | a user curve over one mesh cycle (e.g. from a finite-element model) |
+//!
+//! # References
+//!
+//! Chen, Shao & Lim (2012), section 2.1, eqs. 2-7 and 16, Figure 3.
+
+// `!(x > 0.0)` is the house idiom to reject NaN along with out-of-range values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod constant;
+mod rectangular;
+mod tabulated;
+
+pub use constant::ConstantStiffness;
+pub use rectangular::RectangularStiffness;
+pub use tabulated::TabulatedStiffness;
+
+use crate::Flank;
+use std::sync::Arc;
+
+/// A mesh stiffness: the stiffness `K` [N/m] each flank presents at a given pinion angle.
+///
+/// Implementations map the pinion angle to the flank's own phase angle themselves. The
+/// required method is called from the right-hand side of the equations of motion, so it must
+/// be cheap, allocation-free and infallible.
+///
+/// # Examples
+///
+/// A user model, stiffer on the drive flank:
+///
+/// ```
+/// use geardyn::{Flank, MeshStiffness};
+///
+/// #[derive(Debug)]
+/// struct Lopsided;
+///
+/// impl MeshStiffness for Lopsided {
+///     fn stiffness(&self, flank: Flank, _pinion_angle: f64) -> f64 {
+///         match flank {
+///             Flank::Drive => 9e8,
+///             Flank::Coast => 7e8,
+///         }
+///     }
+/// }
+///
+/// assert!(Lopsided.stiffness(Flank::Drive, 0.3) > Lopsided.stiffness(Flank::Coast, 0.3));
+/// assert!(Lopsided.period().is_none());
+/// ```
+pub trait MeshStiffness: Send + Sync + std::fmt::Debug {
+    /// Stiffness of `flank` at the pinion angle `pinion_angle` [rad], in [N/m].
+    fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64;
+
+    /// The period [rad of pinion angle] if the stiffness is periodic (usually the mesh angle
+    /// `theta_m`); `None` (the default) for a constant or aperiodic stiffness.
+    fn period(&self) -> Option<f64> {
+        None
+    }
+
+    /// Pinion angles in `[0, period)` [rad] at which this flank's stiffness jumps; they repeat
+    /// with [`MeshStiffness::period`]. An integrator should stop on them. Default: none.
+    fn jump_angles(&self, flank: Flank) -> Vec<f64> {
+        let _ = flank;
+        Vec::new()
+    }
+}
+
+impl<T: MeshStiffness + ?Sized> MeshStiffness for &T {
+    fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64 {
+        (**self).stiffness(flank, pinion_angle)
+    }
+    fn period(&self) -> Option<f64> {
+        (**self).period()
+    }
+    fn jump_angles(&self, flank: Flank) -> Vec<f64> {
+        (**self).jump_angles(flank)
+    }
+}
+
+impl<T: MeshStiffness + ?Sized> MeshStiffness for Box<T> {
+    fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64 {
+        (**self).stiffness(flank, pinion_angle)
+    }
+    fn period(&self) -> Option<f64> {
+        (**self).period()
+    }
+    fn jump_angles(&self, flank: Flank) -> Vec<f64> {
+        (**self).jump_angles(flank)
+    }
+}
+
+impl<T: MeshStiffness + ?Sized> MeshStiffness for Arc<T> {
+    fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64 {
+        (**self).stiffness(flank, pinion_angle)
+    }
+    fn period(&self) -> Option<f64> {
+        (**self).period()
+    }
+    fn jump_angles(&self, flank: Flank) -> Vec<f64> {
+        (**self).jump_angles(flank)
+    }
+}
+
+/// Checks a stiffness value: positive and finite.
+pub(crate) fn check_stiffness(name: &'static str, value: f64) -> crate::Result<f64> {
+    if value > 0.0 && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(crate::Error::invalid(
+            name,
+            value,
+            "expected a positive, finite stiffness [N/m]",
+        ))
+    }
+}
+
+/// The time-invariant mean stiffness `K_d (sigma - 1) + K_s (2 - sigma)` (paper eq. 16).
+pub(crate) fn mean_stiffness(contact_ratio: f64, k_double: f64, k_single: f64) -> f64 {
+    k_double * (contact_ratio - 1.0) + k_single * (2.0 - contact_ratio)
+}

@@ -1,0 +1,259 @@
+//! Dion's smoothed backlash contact law.
+
+use super::{ContactLaw, Tension, check_damping, check_half_backlash};
+use crate::{Error, Flank, Result};
+use std::f64::consts::PI;
+
+/// Number of terms of the series for the potential inside the smoothing zone; the terms
+/// decay like `pi^(2k) / (2k)!`, below `1e-19` of the sum by `k = 18`.
+const SERIES_TERMS: u32 = 20;
+
+/// Dion's contact law for a flank with backlash, smoothed at the onset of contact.
+///
+/// With the penetration `u > 0`, the flank's sign `s`, the flank's current stiffness `K`,
+/// half backlash `eta`, smoothing width `eps`, exponent `Delta` and damping `C_m`:
+///
+/// ```text
+/// F_k  = s K u (u / (2 eta))^(Delta - 1) = s K (2 eta)^(1 - Delta) u^Delta
+/// F_c  = C_m d(delta)/dt
+/// w(u) = (1 - cos(pi u / eps)) / 2  for u < eps,  1 beyond
+/// N_f  = w(u) (F_k + F_c)           (0 out of contact)
+/// ```
+///
+/// `K` is thus the secant stiffness at a penetration of `2 eta`. The force is continuous in
+/// the gap everywhere, and `w` joins 1 with zero slope at `u = eps`. By default the damping
+/// term may make the force pull as the teeth separate (the paper's law); see [`Tension`].
+///
+/// # Examples
+///
+/// ```
+/// use geardyn::{ContactLaw, DionContact, Flank};
+///
+/// let law = DionContact::paper();
+/// let (eta, k) = (law.half_backlash(), 8.8e8);
+/// // At a penetration of 2 eta, beyond the smoothing zone, F = K * 2 eta.
+/// let f = law.elastic_force(Flank::Drive, 3.0 * eta, k);
+/// assert!((f - k * 2.0 * eta).abs() < 1e-9 * f);
+/// assert!(law.force(Flank::Coast, -3.0 * eta, 0.0, k) < 0.0);
+/// assert!(law.force(Flank::Drive, 0.0, 1.0, k).abs() < 1e-15); // inside the backlash
+/// ```
+///
+/// # References
+///
+/// Chen, Shao & Lim (2012), eqs. 8-12; Dion et al. (2009).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DionContact {
+    half_backlash: f64,
+    smoothing: f64,
+    exponent: f64,
+    damping: f64,
+    tension: Tension,
+    /// `(2 eta)^(1 - Delta)`, so that `F_k = K factor u^Delta`.
+    factor: f64,
+    /// `pi / eps`.
+    pi_over_eps: f64,
+    /// `[0, eps]`.
+    boundaries: [f64; 2],
+}
+
+impl DionContact {
+    /// Dion's law with half backlash `eta` [m], smoothing width `eps` [m], contact-type
+    /// exponent `Delta` (4/3 in the paper; 3/2 point contact, 10/9 line contact) and mesh
+    /// damping `C_m` [N s/m]; [`Tension::Allowed`].
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] if `half_backlash` is not positive and finite,
+    /// `smoothing` is not in `(0, 2 eta)` (it must be narrower than the backlash), `exponent`
+    /// is below 1 or not finite, or `damping` is negative or not finite.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use geardyn::DionContact;
+    ///
+    /// assert!(DionContact::new(20e-6, 1e-6, 1.5, 67.0).is_ok());
+    /// assert!(DionContact::new(20e-6, 50e-6, 1.5, 67.0).is_err()); // eps > backlash
+    /// assert!(DionContact::new(20e-6, 1e-6, 0.9, 67.0).is_err()); // Delta < 1
+    /// ```
+    pub fn new(half_backlash: f64, smoothing: f64, exponent: f64, damping: f64) -> Result<Self> {
+        let eta = check_half_backlash(half_backlash)?;
+        if !(smoothing > 0.0 && smoothing < 2.0 * eta) {
+            return Err(Error::invalid(
+                "smoothing",
+                smoothing,
+                format!(
+                    "expected a smoothing width in (0, backlash) = (0, {}) m",
+                    2.0 * eta
+                ),
+            ));
+        }
+        if !(exponent >= 1.0 && exponent.is_finite()) {
+            return Err(Error::invalid(
+                "exponent",
+                exponent,
+                "expected a finite contact-type exponent >= 1",
+            ));
+        }
+        let damping = check_damping(damping)?;
+        Ok(DionContact {
+            half_backlash: eta,
+            smoothing,
+            exponent,
+            damping,
+            tension: Tension::Allowed,
+            factor: (2.0 * eta).powf(1.0 - exponent),
+            pi_over_eps: PI / smoothing,
+            boundaries: [0.0, smoothing],
+        })
+    }
+
+    /// The paper's law: backlash 40 um (`eta = 20e-6 m`), `eps = 1e-6 m`, `Delta = 4/3`,
+    /// `C_m = 67 N s/m`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// let law = geardyn::DionContact::paper();
+    /// assert!((law.exponent() - 4.0 / 3.0).abs() < 1e-15);
+    /// ```
+    ///
+    /// # References
+    ///
+    /// Chen, Shao & Lim (2012), Table 1 and section 3.1.
+    pub fn paper() -> Self {
+        DionContact::new(20e-6, 1e-6, 4.0 / 3.0, 67.0).expect("the paper's parameters are valid")
+    }
+
+    /// The same law with another treatment of tension (see [`Tension`]).
+    #[must_use]
+    pub fn with_tension(mut self, tension: Tension) -> Self {
+        self.tension = tension;
+        self
+    }
+
+    /// Smoothing width `eps` [m].
+    pub fn smoothing(&self) -> f64 {
+        self.smoothing
+    }
+
+    /// Contact-type exponent `Delta` [-].
+    pub fn exponent(&self) -> f64 {
+        self.exponent
+    }
+
+    /// Mesh damping `C_m` [N s/m].
+    pub fn damping(&self) -> f64 {
+        self.damping
+    }
+
+    /// How tension is treated.
+    pub fn tension(&self) -> Tension {
+        self.tension
+    }
+
+    /// The smoothing weight `w(u)` at penetration `u > 0`.
+    #[inline]
+    fn weight(&self, u: f64) -> f64 {
+        if u < self.smoothing {
+            0.5 * (1.0 - (self.pi_over_eps * u).cos())
+        } else {
+            1.0
+        }
+    }
+
+    /// `integral_0^u w(v) v^Delta dv` for `0 <= u <= eps`, from the Taylor series of the
+    /// cosine: `u^(Delta+1) sum_k (-1)^(k+1) x^(2k) / (2 (2k)! (Delta + 2k + 1))`, `x = pi u /
+    /// eps <= pi`. The series converges to machine precision in 20 terms, losing less than
+    /// one digit to cancellation.
+    fn smoothed_moment(&self, u: f64) -> f64 {
+        let x2 = (self.pi_over_eps * u).powi(2);
+        let d1 = self.exponent + 1.0;
+        let mut term = 1.0; // (-1)^(k+1) x^(2k) / (2k)!, from k = 1
+        let mut sum = 0.0;
+        for k in 1..=SERIES_TERMS {
+            let k2 = f64::from(2 * k);
+            term *= if k == 1 {
+                x2 / 2.0
+            } else {
+                -x2 / ((k2 - 1.0) * k2)
+            };
+            sum += term / (d1 + k2);
+        }
+        0.5 * sum * u.powf(d1)
+    }
+}
+
+impl ContactLaw for DionContact {
+    fn half_backlash(&self) -> f64 {
+        self.half_backlash
+    }
+
+    #[inline]
+    fn force(&self, flank: Flank, gap: f64, gap_rate: f64, stiffness: f64) -> f64 {
+        let u = self.penetration(flank, gap);
+        if !(u > 0.0) {
+            return 0.0;
+        }
+        let sign = flank.sign();
+        let elastic = sign * stiffness * self.factor * u.powf(self.exponent);
+        let damping = self.damping * gap_rate;
+        self.weight(u) * self.tension.combine(sign, elastic, damping)
+    }
+
+    #[inline]
+    fn elastic_force(&self, flank: Flank, gap: f64, stiffness: f64) -> f64 {
+        let u = self.penetration(flank, gap);
+        if !(u > 0.0) {
+            return 0.0;
+        }
+        flank.sign() * self.weight(u) * stiffness * self.factor * u.powf(self.exponent)
+    }
+
+    /// `K (2 eta)^(1 - Delta) integral_0^u w(v) v^Delta dv`: a convergent series inside the
+    /// smoothing zone, plus the closed form `(u^(Delta+1) - eps^(Delta+1)) / (Delta + 1)`
+    /// beyond it.
+    fn potential(&self, flank: Flank, gap: f64, stiffness: f64) -> f64 {
+        let u = self.penetration(flank, gap);
+        if !(u > 0.0) {
+            return 0.0;
+        }
+        let eps = self.smoothing;
+        let d1 = self.exponent + 1.0;
+        let moment = if u <= eps {
+            self.smoothed_moment(u)
+        } else {
+            self.smoothed_moment(eps) + (u.powf(d1) - eps.powf(d1)) / d1
+        };
+        stiffness * self.factor * moment
+    }
+
+    fn zone_boundaries(&self) -> &[f64] {
+        &self.boundaries
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// For `Delta = 1` the moment has a closed form:
+    /// `u^2/4 - (eps/pi) (u sin x / 2 + (eps/pi)(cos x - 1) / 2)`, `x = pi u / eps`.
+    #[test]
+    fn series_matches_closed_form_for_linear_exponent() {
+        let law = DionContact::new(20e-6, 1e-6, 1.0, 0.0).unwrap();
+        let eps = 1e-6;
+        for i in 1..=20 {
+            let u = eps * f64::from(i) / 20.0;
+            let x = PI * u / eps;
+            let c = eps / PI;
+            let exact = u * u / 4.0 - 0.5 * c * (u * x.sin() + c * (x.cos() - 1.0));
+            let got = law.smoothed_moment(u);
+            // The closed form cancels (u^2/4 against the rest) for small u: bound by u^2.
+            assert!(
+                (got - exact).abs() <= 1e-14 * u * u,
+                "u = {u}: {got} vs {exact}"
+            );
+        }
+    }
+}

@@ -1,0 +1,236 @@
+//! Coulomb friction at the tooth contacts.
+
+use super::LoadSharing;
+use crate::{Error, Flank, GearGeometry, Result};
+
+/// How the direction of the friction force is taken from the sliding velocity `v`.
+///
+/// # Examples
+///
+/// ```
+/// use geardyn::SlidingSign;
+///
+/// match SlidingSign::default() {
+///     SlidingSign::Regularized { velocity } => assert!((velocity - 1e-3).abs() < 1e-18),
+///     _ => unreachable!(),
+/// }
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SlidingSign {
+    /// `tanh(v / v_r)`, smooth through zero sliding; the default with `v_r = 1e-3 m/s`.
+    Regularized {
+        /// Regularization velocity `v_r` [m/s], positive.
+        velocity: f64,
+    },
+    /// `sgn(v)` (0 at `v = 0`): discontinuous where the sliding reverses (at the pitch point
+    /// in forward rotation), so an integrator should stop there.
+    Exact,
+    /// The paper's eq. 18: the sign `v` would have under rigid forward rotation, i.e.
+    /// `sgn(J_f(s_i) . [1, R_pb / R_gb, 0, 0, 0, 0])`, which on the drive flank is
+    /// `-sgn(s_i - s_P)`. It depends on the contact position only, equals the sliding sign
+    /// only while both gears turn forward, and can feed energy in otherwise; offered to
+    /// reproduce the paper.
+    Positional,
+}
+
+impl Default for SlidingSign {
+    fn default() -> Self {
+        SlidingSign::Regularized { velocity: 1e-3 }
+    }
+}
+
+/// Coulomb friction with a constant coefficient `mu`, applied to each tooth pair in contact
+/// with its share of the flank's normal force.
+///
+/// # Examples
+///
+/// Friction on the drive flank in rigid forward rotation, a single pair before the pitch
+/// point (the pinion surface slides backwards, `v < 0`), dissipates power:
+///
+/// ```
+/// use geardyn::{CoulombFriction, Flank, GearGeometry, LinearRamp, SlidingSign};
+///
+/// let g = GearGeometry::table1();
+/// let friction = CoulombFriction::new(0.06, SlidingSign::Exact)?;
+/// let qdot = [100.0, 100.0 * 19.0 / 48.0, 0.0, 0.0, 0.0, 0.0];
+/// let mut q = [0.0; 6];
+/// friction.add_generalized_force(&g, &LinearRamp, Flank::Drive, 0.0, 500.0, &qdot, &mut q);
+/// let power: f64 = q.iter().zip(&qdot).map(|(f, v)| f * v).sum();
+/// assert!(power < 0.0);
+/// # Ok::<(), geardyn::Error>(())
+/// ```
+///
+/// # References
+///
+/// Chen, Shao & Lim (2012), eqs. 18-19; He, Gunda & Singh (2008).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoulombFriction {
+    coefficient: f64,
+    sign: SlidingSign,
+    /// `1 / v_r` for the regularized sign (0 otherwise).
+    inv_velocity: f64,
+}
+
+impl CoulombFriction {
+    /// Friction with coefficient `mu` [-] and the sliding-sign rule `sign`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] if `coefficient` is negative or not finite, or the
+    /// regularization velocity of [`SlidingSign::Regularized`] is not positive and finite.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use geardyn::{CoulombFriction, SlidingSign};
+    ///
+    /// assert!(CoulombFriction::new(0.1, SlidingSign::default()).is_ok());
+    /// assert!(CoulombFriction::new(-0.1, SlidingSign::Exact).is_err());
+    /// assert!(CoulombFriction::new(0.1, SlidingSign::Regularized { velocity: 0.0 }).is_err());
+    /// ```
+    pub fn new(coefficient: f64, sign: SlidingSign) -> Result<Self> {
+        if !(coefficient >= 0.0 && coefficient.is_finite()) {
+            return Err(Error::invalid(
+                "coefficient",
+                coefficient,
+                "expected a non-negative, finite friction coefficient",
+            ));
+        }
+        let inv_velocity = match sign {
+            SlidingSign::Regularized { velocity } => {
+                if !(velocity > 0.0 && velocity.is_finite()) {
+                    return Err(Error::invalid(
+                        "velocity",
+                        velocity,
+                        "expected a positive, finite regularization velocity [m/s]",
+                    ));
+                }
+                1.0 / velocity
+            }
+            SlidingSign::Exact | SlidingSign::Positional => 0.0,
+        };
+        Ok(CoulombFriction {
+            coefficient,
+            sign,
+            inv_velocity,
+        })
+    }
+
+    /// No friction (`mu = 0`).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// assert!(geardyn::CoulombFriction::none().coefficient().abs() < 1e-300);
+    /// ```
+    pub fn none() -> Self {
+        CoulombFriction {
+            coefficient: 0.0,
+            sign: SlidingSign::default(),
+            inv_velocity: 1e3,
+        }
+    }
+
+    /// The paper's friction: `mu = 0.06`, regularized sign with `v_r = 1e-3 m/s`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// assert!((geardyn::CoulombFriction::paper().coefficient() - 0.06).abs() < 1e-15);
+    /// ```
+    ///
+    /// # References
+    ///
+    /// Chen, Shao & Lim (2012), Table 1.
+    pub fn paper() -> Self {
+        CoulombFriction {
+            coefficient: 0.06,
+            sign: SlidingSign::default(),
+            inv_velocity: 1e3,
+        }
+    }
+
+    /// Friction coefficient `mu` [-].
+    pub fn coefficient(&self) -> f64 {
+        self.coefficient
+    }
+
+    /// The sliding-sign rule.
+    pub fn sliding_sign(&self) -> SlidingSign {
+        self.sign
+    }
+
+    /// Adds (accumulates) the friction generalized force of `flank` into `q_force`
+    /// (`Q -= mu |N_f| share_i sgn(v_i) J_f(s_i)` over the pairs in contact), at the flank's
+    /// phase angle `flank_angle` [rad] (see
+    /// [`GearGeometry::flank_angle`]) with the flank's normal force `normal_force` [N] and the
+    /// generalized velocities `qdot` [rad/s, m/s]. Entries of `q_force` are torques [N m] and
+    /// forces [N]. Allocation-free; does nothing when `mu = 0` or `N_f = 0`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use geardyn::{CoulombFriction, Flank, GearGeometry, Uniform};
+    ///
+    /// let g = GearGeometry::table1();
+    /// let mut q = [1.0; 6];
+    /// let qdot = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    /// CoulombFriction::none().add_generalized_force(&g, &Uniform, Flank::Coast, 0.0, -50.0, &qdot, &mut q);
+    /// assert!(q.iter().all(|&f| (f - 1.0).abs() < 1e-15)); // untouched
+    /// ```
+    ///
+    /// # References
+    ///
+    /// Chen, Shao & Lim (2012), eqs. 18-19 (with the sliding sign of `docs/theory.md`,
+    /// section 5).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn add_generalized_force<L: LoadSharing + ?Sized>(
+        &self,
+        geometry: &GearGeometry,
+        sharing: &L,
+        flank: Flank,
+        flank_angle: f64,
+        normal_force: f64,
+        qdot: &[f64; 6],
+        q_force: &mut [f64; 6],
+    ) {
+        let magnitude = self.coefficient * normal_force.abs();
+        if !(magnitude > 0.0) {
+            return;
+        }
+        let pairs = geometry.contact_pairs(flank_angle);
+        let mut shares = [0.0; 2];
+        sharing.shares(geometry, &pairs, &mut shares);
+        let rigid = geometry.rigid_rotation();
+        for (&s, &share) in pairs.positions().iter().zip(&shares) {
+            let j = geometry.slip_jacobian(flank, s);
+            let sign = match self.sign {
+                SlidingSign::Regularized { .. } => (dot(&j, qdot) * self.inv_velocity).tanh(),
+                SlidingSign::Exact => exact_sign(dot(&j, qdot)),
+                SlidingSign::Positional => exact_sign(dot(&j, &rigid)),
+            };
+            let c = magnitude * share * sign;
+            for (q, jk) in q_force.iter_mut().zip(&j) {
+                *q -= c * jk;
+            }
+        }
+    }
+}
+
+#[inline]
+fn dot(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `sgn(v)`, 0 at 0 (and for NaN).
+#[inline]
+fn exact_sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
