@@ -57,7 +57,7 @@ pub struct DionContact {
 }
 
 impl DionContact {
-    /// Dion's law with half backlash `eta` [m], smoothing width `eps` [m], contact-type
+    /// Dion's law with half backlash `eta` \[m\], smoothing width `eps` \[m\], contact-type
     /// exponent `Delta` (4/3 in the paper; 3/2 point contact, 10/9 line contact) and mesh
     /// damping `C_m` [N s/m]; [`Tension::Allowed`].
     ///
@@ -132,7 +132,7 @@ impl DionContact {
         self
     }
 
-    /// Smoothing width `eps` [m].
+    /// Smoothing width `eps` \[m\].
     pub fn smoothing(&self) -> f64 {
         self.smoothing
     }

@@ -29,7 +29,7 @@ pub struct LinearBacklash {
 }
 
 impl LinearBacklash {
-    /// A linear law with half backlash `eta` [m] and damping `C` [N s/m];
+    /// A linear law with half backlash `eta` \[m\] and damping `C` [N s/m];
     /// [`Tension::Allowed`].
     ///
     /// # Errors

@@ -1,9 +1,9 @@
 //! Contact force laws at the tooth flanks: the [`ContactLaw`] trait, Dion's smoothed
 //! backlash law [`DionContact`] (the paper's) and the piecewise-linear [`LinearBacklash`].
 //!
-//! A law maps a flank's gap `delta_f` [m] (see
+//! A law maps a flank's gap `delta_f` \[m\] (see
 //! [`GearGeometry::gap_gradient`](crate::GearGeometry::gap_gradient)), its rate [m/s] and the
-//! flank's current mesh stiffness [N/m] to the flank's signed normal force `N_f` [N]. The
+//! flank's current mesh stiffness [N/m] to the flank's signed normal force `N_f` \[N\]. The
 //! drive flank is in contact when `delta_d > eta`, the coast flank when `delta_c < -eta`;
 //! the penetration is `u = delta_d - eta` (drive) or `u = -(delta_c + eta)` (coast), and a
 //! compressed flank pushes with the flank's sign (+ drive, - coast). The gear-pair model
@@ -40,9 +40,9 @@ use std::sync::Arc;
 /// let clamped = DionContact::paper().with_tension(Tension::Clamped);
 /// let eta = clamped.half_backlash();
 /// // Separating fast with little penetration: the paper's law pulls, the clamped one does not.
-/// let pull = DionContact::paper().force(Flank::Drive, eta + 2e-6, -10.0, 8.8e8);
+/// let pull = DionContact::paper().force(Flank::Drive, eta + 2e-6, -20.0, 8.8e8);
 /// assert!(pull < 0.0);
-/// assert!(clamped.force(Flank::Drive, eta + 2e-6, -10.0, 8.8e8).abs() < 1e-12);
+/// assert!(clamped.force(Flank::Drive, eta + 2e-6, -20.0, 8.8e8).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Tension {
@@ -94,27 +94,27 @@ impl Tension {
 /// assert!((law.penetration(Flank::Coast, -1.5 * eta) - 0.5 * eta).abs() < 1e-18);
 /// ```
 pub trait ContactLaw: Send + Sync + std::fmt::Debug {
-    /// Half the backlash `eta` [m].
+    /// Half the backlash `eta` \[m\].
     fn half_backlash(&self) -> f64;
 
-    /// The signed normal force `N_f` [N] of `flank` at gap `gap` [m], gap rate `gap_rate`
+    /// The signed normal force `N_f` \[N\] of `flank` at gap `gap` \[m\], gap rate `gap_rate`
     /// [m/s] and mesh stiffness `stiffness` [N/m]; zero out of contact.
     fn force(&self, flank: Flank, gap: f64, gap_rate: f64, stiffness: f64) -> f64;
 
-    /// The force at zero gap rate [N]: the elastic part, the derivative of
+    /// The force at zero gap rate \[N\]: the elastic part, the derivative of
     /// [`ContactLaw::potential`] with respect to the gap.
     fn elastic_force(&self, flank: Flank, gap: f64, stiffness: f64) -> f64;
 
-    /// The elastic potential energy [J] stored in `flank` at gap `gap` [m] and stiffness
+    /// The elastic potential energy \[J\] stored in `flank` at gap `gap` \[m\] and stiffness
     /// `stiffness` [N/m]: non-negative, zero out of contact, with
     /// `d potential / d gap = elastic_force` at fixed stiffness.
     fn potential(&self, flank: Flank, gap: f64, stiffness: f64) -> f64;
 
-    /// The penetrations `u` [m] at which the law changes form (ascending, starting at 0),
+    /// The penetrations `u` \[m\] at which the law changes form (ascending, starting at 0),
     /// where an integrator should locate events: e.g. `[0, eps]` for Dion's law.
     fn zone_boundaries(&self) -> &[f64];
 
-    /// The penetration `u` [m] of `flank`: `gap - eta` on the drive flank, `-(gap + eta)` on
+    /// The penetration `u` \[m\] of `flank`: `gap - eta` on the drive flank, `-(gap + eta)` on
     /// the coast flank; positive in contact.
     #[inline]
     fn penetration(&self, flank: Flank, gap: f64) -> f64 {
@@ -124,7 +124,7 @@ pub trait ContactLaw: Send + Sync + std::fmt::Debug {
         }
     }
 
-    /// Whether `flank` is in contact at gap `gap` [m] (penetration positive).
+    /// Whether `flank` is in contact at gap `gap` \[m\] (penetration positive).
     #[inline]
     fn in_contact(&self, flank: Flank, gap: f64) -> bool {
         self.penetration(flank, gap) > 0.0

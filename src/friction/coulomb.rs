@@ -44,8 +44,8 @@ impl Default for SlidingSign {
 ///
 /// # Examples
 ///
-/// Friction on the drive flank in rigid forward rotation, a single pair before the pitch
-/// point (the pinion surface slides backwards, `v < 0`), dissipates power:
+/// Friction on the drive flank in rigid forward rotation, with a new pair entering at a
+/// (before the pitch point) and the older pair past it, dissipates power:
 ///
 /// ```
 /// use geardyn::{CoulombFriction, Flank, GearGeometry, LinearRamp, SlidingSign};
@@ -162,10 +162,10 @@ impl CoulombFriction {
 
     /// Adds (accumulates) the friction generalized force of `flank` into `q_force`
     /// (`Q -= mu |N_f| share_i sgn(v_i) J_f(s_i)` over the pairs in contact), at the flank's
-    /// phase angle `flank_angle` [rad] (see
-    /// [`GearGeometry::flank_angle`]) with the flank's normal force `normal_force` [N] and the
+    /// phase angle `flank_angle` \[rad\] (see
+    /// [`GearGeometry::flank_angle`]) with the flank's normal force `normal_force` \[N\] and the
     /// generalized velocities `qdot` [rad/s, m/s]. Entries of `q_force` are torques [N m] and
-    /// forces [N]. Allocation-free; does nothing when `mu = 0` or `N_f = 0`.
+    /// forces \[N\]. Allocation-free; does nothing when `mu = 0` or `N_f = 0`.
     ///
     /// # Examples
     ///

@@ -132,7 +132,7 @@ pub struct TabulatedSharing {
 }
 
 impl TabulatedSharing {
-    /// A curve of the newest pair's share `shares` [-] at the phase angles `angles` [rad],
+    /// A curve of the newest pair's share `shares` [-] at the phase angles `angles` \[rad\],
     /// strictly increasing from 0 to the mesh angle `theta_m` of `geometry` (both ends
     /// included, to a relative `1e-9`).
     ///

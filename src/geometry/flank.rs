@@ -108,12 +108,12 @@ impl ContactPairs {
     }
 
     /// Positions `s_i` of the pairs in contact along the line of action, from the pinion's
-    /// tangency point [m], newest pair first.
+    /// tangency point \[m\], newest pair first.
     pub fn positions(&self) -> &[f64] {
         &self.positions[..self.len]
     }
 
-    /// Distance `d_new` of the newest pair from the start of contact a [m], in
+    /// Distance `d_new` of the newest pair from the start of contact a \[m\], in
     /// `[0, lambda)`.
     pub fn newest_offset(&self) -> f64 {
         self.newest_offset

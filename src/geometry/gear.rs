@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 /// Geometry of a standard involute spur gear pair (no profile shift, standard centre
 /// distance), with everything the dynamic model derives from it.
 ///
-/// All lengths [m], angles [rad]. Build it with [`GearGeometry::new`] (validated) or take the
+/// All lengths \[m\], angles \[rad\]. Build it with [`GearGeometry::new`] (validated) or take the
 /// paper's gears with [`GearGeometry::table1`].
 ///
 /// # Examples
@@ -56,8 +56,8 @@ pub struct GearGeometry {
 const MIN_TEETH: u32 = 5;
 
 impl GearGeometry {
-    /// Builds the geometry from module `m` [m], the teeth of pinion `z_p` and gear `z_g`, the
-    /// pressure angle `alpha` [rad] and the addendum coefficient `h_a` (1 for standard teeth).
+    /// Builds the geometry from module `m` \[m\], the teeth of pinion `z_p` and gear `z_g`, the
+    /// pressure angle `alpha` \[rad\] and the addendum coefficient `h_a` (1 for standard teeth).
     ///
     /// # Errors
     ///
@@ -204,7 +204,7 @@ impl GearGeometry {
             .expect("the Table 1 geometry is valid")
     }
 
-    /// Module `m` [m].
+    /// Module `m` \[m\].
     pub fn module(&self) -> f64 {
         self.module
     }
@@ -219,7 +219,7 @@ impl GearGeometry {
         self.gear_teeth
     }
 
-    /// Pressure angle `alpha` [rad].
+    /// Pressure angle `alpha` \[rad\].
     pub fn pressure_angle(&self) -> f64 {
         self.pressure_angle
     }
@@ -229,54 +229,54 @@ impl GearGeometry {
         self.addendum_coefficient
     }
 
-    /// Pinion pitch radius `R_pp = m z_p / 2` [m].
+    /// Pinion pitch radius `R_pp = m z_p / 2` \[m\].
     pub fn pinion_pitch_radius(&self) -> f64 {
         self.pinion_pitch_radius
     }
 
-    /// Gear pitch radius `R_gp = m z_g / 2` [m].
+    /// Gear pitch radius `R_gp = m z_g / 2` \[m\].
     pub fn gear_pitch_radius(&self) -> f64 {
         self.gear_pitch_radius
     }
 
-    /// Pinion base radius `R_pb = R_pp cos(alpha)` [m].
+    /// Pinion base radius `R_pb = R_pp cos(alpha)` \[m\].
     pub fn pinion_base_radius(&self) -> f64 {
         self.pinion_base_radius
     }
 
-    /// Gear base radius `R_gb = R_gp cos(alpha)` [m].
+    /// Gear base radius `R_gb = R_gp cos(alpha)` \[m\].
     pub fn gear_base_radius(&self) -> f64 {
         self.gear_base_radius
     }
 
-    /// Pinion tip (addendum) radius `R_pa = R_pp + h_a m` [m].
+    /// Pinion tip (addendum) radius `R_pa = R_pp + h_a m` \[m\].
     pub fn pinion_tip_radius(&self) -> f64 {
         self.pinion_tip_radius
     }
 
-    /// Gear tip (addendum) radius `R_ga = R_gp + h_a m` [m].
+    /// Gear tip (addendum) radius `R_ga = R_gp + h_a m` \[m\].
     pub fn gear_tip_radius(&self) -> f64 {
         self.gear_tip_radius
     }
 
-    /// Base pitch `lambda = pi m cos(alpha) = 2 pi R_pb / z_p` [m]: the spacing of
+    /// Base pitch `lambda = pi m cos(alpha) = 2 pi R_pb / z_p` \[m\]: the spacing of
     /// successive tooth pairs along the line of action.
     pub fn base_pitch(&self) -> f64 {
         self.base_pitch
     }
 
     /// Length `L_T = (R_pp + R_gp) sin(alpha)` of the line of action between the tangency
-    /// points T1 (pinion) and T2 (gear) [m].
+    /// points T1 (pinion) and T2 (gear) \[m\].
     pub fn line_of_action_length(&self) -> f64 {
         self.line_of_action_length
     }
 
-    /// Start of contact a, measured from T1: `s_a = L_T - sqrt(R_ga^2 - R_gb^2)` [m].
+    /// Start of contact a, measured from T1: `s_a = L_T - sqrt(R_ga^2 - R_gb^2)` \[m\].
     pub fn start_of_contact(&self) -> f64 {
         self.start_of_contact
     }
 
-    /// End of contact d, measured from T1: `s_d = sqrt(R_pa^2 - R_pb^2)` [m].
+    /// End of contact d, measured from T1: `s_d = sqrt(R_pa^2 - R_pb^2)` \[m\].
     pub fn end_of_contact(&self) -> f64 {
         self.end_of_contact
     }
@@ -286,18 +286,18 @@ impl GearGeometry {
         self.contact_ratio
     }
 
-    /// Pitch point P, measured from T1: `s_P = R_pp sin(alpha)` [m]. The sliding velocity
+    /// Pitch point P, measured from T1: `s_P = R_pp sin(alpha)` \[m\]. The sliding velocity
     /// changes sign there under rigid rotation.
     pub fn pitch_point(&self) -> f64 {
         self.pitch_point
     }
 
-    /// Distance of the pitch point from the start of contact, `L_ap = s_P - s_a` [m].
+    /// Distance of the pitch point from the start of contact, `L_ap = s_P - s_a` \[m\].
     pub fn pitch_point_from_start(&self) -> f64 {
         self.pitch_point - self.start_of_contact
     }
 
-    /// Mesh angle `theta_m = 2 pi / z_p` [rad]: one tooth pitch of the pinion, the period of
+    /// Mesh angle `theta_m = 2 pi / z_p` \[rad\]: one tooth pitch of the pinion, the period of
     /// the mesh cycle.
     pub fn mesh_angle(&self) -> f64 {
         self.mesh_angle
@@ -309,7 +309,7 @@ impl GearGeometry {
         self.double_contact_angle
     }
 
-    /// Pinion rotation `theta_0 = s_a / R_pb` [rad] between a tooth entering the line of
+    /// Pinion rotation `theta_0 = s_a / R_pb` \[rad\] between a tooth entering the line of
     /// action and its engagement at point a.
     ///
     /// # References
@@ -319,7 +319,7 @@ impl GearGeometry {
         self.theta_0
     }
 
-    /// Coast-side phase angle `phi_c = pi / z_p + 2 tan(alpha) - 2 theta_0` [rad]: the coast
+    /// Coast-side phase angle `phi_c = pi / z_p + 2 tan(alpha) - 2 theta_0` \[rad\]: the coast
     /// flank's phase angle is `theta_c = phi_c - theta_p`.
     ///
     /// # References
@@ -329,7 +329,7 @@ impl GearGeometry {
         self.coast_phase
     }
 
-    /// The flank's own phase angle for a pinion angle `theta_p` [rad]: `theta_d = theta_p`
+    /// The flank's own phase angle for a pinion angle `theta_p` \[rad\]: `theta_d = theta_p`
     /// on the drive flank, `theta_c = phi_c - theta_p` on the coast flank. At phase angle 0
     /// (mod `theta_m`) a new tooth pair enters that flank's contact at its point a.
     ///
@@ -354,7 +354,7 @@ impl GearGeometry {
         }
     }
 
-    /// The contact zone at a flank phase angle [rad]: double while
+    /// The contact zone at a flank phase angle \[rad\]: double while
     /// `theta_f mod theta_m < (sigma - 1) theta_m`, single otherwise.
     #[inline]
     pub fn contact_zone(&self, flank_angle: f64) -> ContactZone {
@@ -365,7 +365,7 @@ impl GearGeometry {
         }
     }
 
-    /// The tooth pairs in contact on a flank at its phase angle `theta_f` [rad] (see
+    /// The tooth pairs in contact on a flank at its phase angle `theta_f` \[rad\] (see
     /// [`GearGeometry::flank_angle`]): with `d_new = (theta_f mod theta_m) R_pb`, pairs sit at
     /// `s_k = s_a + d_new + k lambda`, two of them in the double zone (`d_new < (sigma - 1)
     /// lambda`), one in the single zone. Allocation-free.
@@ -390,7 +390,7 @@ impl GearGeometry {
         ContactPairs::new(newest, older, d_new)
     }
 
-    /// The flank's gap gradient `G_f`, so that the flank's gap is `delta_f = G_f . q` [m]
+    /// The flank's gap gradient `G_f`, so that the flank's gap is `delta_f = G_f . q` \[m\]
     /// with `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]`:
     ///
     /// - drive: `[R_pb, -R_gb, 0, 0, 1, -1]` (the dynamic transmission error, paper eq. 13);
@@ -423,7 +423,7 @@ impl GearGeometry {
         }
     }
 
-    /// The flank's sliding-velocity row `J_f(s)` at a contact position `s` [m] from the
+    /// The flank's sliding-velocity row `J_f(s)` at a contact position `s` \[m\] from the
     /// pinion's tangency point: the sliding velocity of the pinion surface relative to the
     /// gear surface along the flank's tangent is `v = J_f(s) . qdot` [m/s]:
     ///

@@ -104,7 +104,7 @@ impl PeriodicTable {
         &self.values
     }
 
-    /// The sampled angles [rad].
+    /// The sampled angles \[rad\].
     pub(crate) fn angles(&self) -> &[f64] {
         &self.angles
     }

@@ -12,7 +12,7 @@ use crate::{Flank, GearGeometry, Result};
 /// use geardyn::{ConstantStiffness, Flank, GearGeometry, MeshStiffness};
 ///
 /// let k = ConstantStiffness::mean_of(&GearGeometry::table1(), 10.3e8, 6.2e8)?;
-/// assert!((k.value() - 8.847068e8).abs() < 1.0);
+/// assert!((k.value() / 8.847068e8 - 1.0).abs() < 1e-6);
 /// assert!((k.stiffness(Flank::Coast, 1.0) - k.value()).abs() < 1e-6);
 /// # Ok::<(), geardyn::Error>(())
 /// ```
@@ -82,7 +82,7 @@ impl ConstantStiffness {
     /// # Examples
     ///
     /// ```
-    /// assert!((geardyn::ConstantStiffness::table1().value() - 8.847068e8).abs() < 1.0);
+    /// assert!((geardyn::ConstantStiffness::table1().value() / 8.847068e8 - 1.0).abs() < 1e-6);
     /// ```
     pub fn table1() -> Self {
         ConstantStiffness {

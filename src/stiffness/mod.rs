@@ -58,7 +58,7 @@ use std::sync::Arc;
 /// assert!(Lopsided.period().is_none());
 /// ```
 pub trait MeshStiffness: Send + Sync + std::fmt::Debug {
-    /// Stiffness of `flank` at the pinion angle `pinion_angle` [rad], in [N/m].
+    /// Stiffness of `flank` at the pinion angle `pinion_angle` \[rad\], in [N/m].
     fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64;
 
     /// The period [rad of pinion angle] if the stiffness is periodic (usually the mesh angle
@@ -67,7 +67,7 @@ pub trait MeshStiffness: Send + Sync + std::fmt::Debug {
         None
     }
 
-    /// Pinion angles in `[0, period)` [rad] at which this flank's stiffness jumps; they repeat
+    /// Pinion angles in `[0, period)` \[rad\] at which this flank's stiffness jumps; they repeat
     /// with [`MeshStiffness::period`]. An integrator should stop on them. Default: none.
     fn jump_angles(&self, flank: Flank) -> Vec<f64> {
         let _ = flank;

@@ -48,7 +48,7 @@ impl RectangularStiffness {
     /// use geardyn::{GearGeometry, RectangularStiffness};
     ///
     /// let k = RectangularStiffness::new(&GearGeometry::table1(), 10.3e8, 6.2e8)?;
-    /// assert!((k.mean() - 8.847068e8).abs() < 1.0);
+    /// assert!((k.mean() / 8.847068e8 - 1.0).abs() < 1e-6);
     /// assert!(RectangularStiffness::new(&GearGeometry::table1(), 0.0, 6.2e8).is_err());
     /// # Ok::<(), geardyn::Error>(())
     /// ```

@@ -43,7 +43,7 @@ fn positive_stiffness(v: f64) -> Option<&'static str> {
 }
 
 impl TabulatedStiffness {
-    /// A curve of `values` [N/m] at the flank phase angles `angles` [rad], used for both
+    /// A curve of `values` [N/m] at the flank phase angles `angles` \[rad\], used for both
     /// flanks. The angles must be strictly increasing from 0 to the mesh angle
     /// `theta_m = 2 pi / z_p` of `geometry` (both ends included, to a relative `1e-9`);
     /// different values at the two ends make a jump at the start of each cycle.
@@ -112,7 +112,7 @@ impl TabulatedStiffness {
         }
     }
 
-    /// The sampled phase angles of `flank`'s curve [rad].
+    /// The sampled phase angles of `flank`'s curve \[rad\].
     pub fn angles(&self, flank: Flank) -> &[f64] {
         self.table(flank).angles()
     }
