@@ -69,7 +69,7 @@ impl Error {
     }
 }
 
-/// Failures of the time integration, each with the time at which it happened [s].
+/// Failures of the time integration, each with the time at which it happened \[s\].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum IntegrationError {
