@@ -1,1 +1,95 @@
-//! The ODE layer.
+//! The ODE layer: a generic [`OdeSystem`] trait and Runge-Kutta integrators with dense
+//! output, stop times and event location. Nothing here knows about gears.
+//!
+//! - [`OdeSystem`]: dimension, in-place right-hand side, optional event functions with a
+//!   crossing [`Direction`], optional known discontinuity (stop) times; generic over the
+//!   scalar (`num_traits::Float`, `f64` by default).
+//! - [`Method`]: classical RK4 at a fixed step, Dormand-Prince 5(4) (`DOPRI5`, MATLAB's
+//!   `ode45`) and 8(5,3) (`DOP853`), ports of Hairer's codes. The methods are data (a
+//!   tableau each) run by one engine.
+//! - [`Solver`]: the settings and the driver that owns the loop: it lands on stop times,
+//!   locates events on the dense output and cuts steps there, counts the work in [`Stats`]
+//!   and reports to an [`Observer`]; failures are [`IntegrationError`](crate::IntegrationError)s.
+//!
+//! A solve allocates its buffers once; the step loop allocates nothing and calls the
+//! system without dynamic dispatch.
+//!
+//! # Examples
+//!
+//! A ball dropped from 1 m, bouncing with restitution 0.8: the event `g = height` falling
+//! through zero reverses and damps the velocity.
+//!
+//! ```
+//! use geardyn::ode::{Direction, Event, EventAction, Method, Observer, OdeSystem, Solver};
+//!
+//! struct Ball {
+//!     gravity: f64, // [m/s^2]
+//! }
+//!
+//! impl OdeSystem for Ball {
+//!     fn dim(&self) -> usize {
+//!         2 // height [m], velocity [m/s]
+//!     }
+//!     fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+//!         dydt[0] = y[1];
+//!         dydt[1] = -self.gravity;
+//!     }
+//!     fn event_count(&self) -> usize {
+//!         1
+//!     }
+//!     fn events(&self, _t: f64, y: &[f64], g: &mut [f64]) {
+//!         g[0] = y[0];
+//!     }
+//!     fn event_direction(&self, _index: usize) -> Direction {
+//!         Direction::Falling
+//!     }
+//! }
+//!
+//! struct Bounce {
+//!     restitution: f64,
+//!     impacts: Vec<f64>,
+//! }
+//!
+//! impl Observer for Bounce {
+//!     fn needs_dense(&self, _t_prev: f64, _t: f64) -> bool {
+//!         false
+//!     }
+//!     fn on_event(&mut self, event: &Event, y: &mut [f64]) -> EventAction {
+//!         self.impacts.push(event.t);
+//!         y[1] = -self.restitution * y[1];
+//!         EventAction::Reset
+//!     }
+//! }
+//!
+//! let ball = Ball { gravity: 9.81 };
+//! let mut bounce = Bounce { restitution: 0.8, impacts: Vec::new() };
+//! let solution = Solver::new(Method::Dopri5)
+//!     .rtol(1e-10)
+//!     .atol(1e-12)
+//!     .solve(&ball, 0.0, &[1.0, 0.0], 2.0, &mut bounce)?;
+//!
+//! let t1 = (2.0 * 1.0 / 9.81f64).sqrt();
+//! assert!((bounce.impacts[0] - t1).abs() < 1e-10);
+//! let t2 = t1 + 2.0 * 0.8 * (2.0 * 9.81 * 1.0f64).sqrt() / 9.81;
+//! assert!((bounce.impacts[1] - t2).abs() < 1e-10);
+//! assert_eq!(solution.stats.events, bounce.impacts.len());
+//! # Ok::<(), geardyn::IntegrationError>(())
+//! ```
+//!
+//! # References
+//!
+//! E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I.
+//! Nonstiff Problems*, 2nd ed., Springer 1993 (codes `DOPRI5` and `DOP853`).
+//! J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta formulae", J. Comput.
+//! Appl. Math. 6 (1980) 19-26. L. F. Shampine, "Some practical Runge-Kutta formulas",
+//! Math. Comp. 46 (1986) 135-150 (DOPRI5's dense output).
+
+mod driver;
+mod engine;
+mod observer;
+mod system;
+mod tableau;
+
+pub use driver::{Method, Sampled, Solution, Solver, Stats, Termination};
+pub use observer::{Control, Event, EventAction, Observer, Sampler, Step};
+pub use system::{Direction, OdeSystem};
