@@ -40,4 +40,5 @@ pub use contact::*;
 mod friction;
 pub use friction::*;
 
+pub mod analysis;
 pub mod ode;

@@ -1,0 +1,331 @@
+//! Parameter grids and sample-time helpers.
+
+use crate::{Error, Result};
+
+/// A cartesian product of named parameter axes, for [`sweep`](super::sweep).
+///
+/// Points are stored flat and come back as `&[f64]` with one value per axis, in the order
+/// the axes were added, in row-major order: the last axis varies fastest. A grid without
+/// axes, or with an empty axis, has no points.
+///
+/// # Examples
+///
+/// ```
+/// use geardyn::analysis::{Grid, linspace};
+///
+/// # fn main() -> geardyn::Result<()> {
+/// let grid = Grid::new()
+///     .axis("f_e", vec![30.0, 60.0])
+///     .axis("A", linspace(0.0, 1000.0, 3)?);
+/// assert_eq!(grid.len(), 6);
+/// assert_eq!(grid.shape(), vec![2, 3]);
+/// let points: Vec<&[f64]> = grid.points().collect();
+/// assert_eq!(points[0], &[30.0, 0.0]);
+/// assert_eq!(points[1], &[30.0, 500.0]);
+/// assert_eq!(points[3], &[60.0, 0.0]);
+/// assert_eq!(grid.axis_values("A"), Some(&[0.0, 500.0, 1000.0][..]));
+/// # Ok(())
+/// # }
+/// ```
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Grid {
+    names: Vec<String>,
+    axes: Vec<Vec<f64>>,
+    points: Vec<f64>,
+}
+
+impl Grid {
+    /// A grid without axes (and so without points).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds an axis named `name` with the given values (as the new fastest-varying axis).
+    ///
+    /// # Panics
+    ///
+    /// If the grid already has an axis named `name` (a programming error: the name would
+    /// be ambiguous in [`axis_values`](Self::axis_values)).
+    #[must_use]
+    pub fn axis(mut self, name: impl Into<String>, values: Vec<f64>) -> Self {
+        let name = name.into();
+        assert!(
+            !self.names.contains(&name),
+            "grid axis `{name}` is already defined"
+        );
+        self.names.push(name);
+        self.axes.push(values);
+        self.points = self.build_points();
+        self
+    }
+
+    fn build_points(&self) -> Vec<f64> {
+        let dims = self.axes.len();
+        let len = self.len();
+        let mut points = Vec::with_capacity(len * dims);
+        let mut index = vec![0usize; dims];
+        for _ in 0..len {
+            points.extend(index.iter().zip(&self.axes).map(|(&i, axis)| axis[i]));
+            for d in (0..dims).rev() {
+                index[d] += 1;
+                if index[d] < self.axes[d].len() {
+                    break;
+                }
+                index[d] = 0;
+            }
+        }
+        points
+    }
+
+    /// Number of points: the product of the axis lengths (0 without axes).
+    pub fn len(&self) -> usize {
+        if self.axes.is_empty() {
+            0
+        } else {
+            self.axes.iter().map(Vec::len).product()
+        }
+    }
+
+    /// Whether the grid has no points.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Number of axes.
+    pub fn dimensions(&self) -> usize {
+        self.axes.len()
+    }
+
+    /// Length of each axis, in the order the axes were added.
+    pub fn shape(&self) -> Vec<usize> {
+        self.axes.iter().map(Vec::len).collect()
+    }
+
+    /// Names of the axes, in the order they were added.
+    pub fn names(&self) -> Vec<&str> {
+        self.names.iter().map(String::as_str).collect()
+    }
+
+    /// The values of the axis named `name`, if there is one.
+    pub fn axis_values(&self, name: &str) -> Option<&[f64]> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| self.axes[i].as_slice())
+    }
+
+    /// Position of the axis named `name` within each point, if there is one.
+    pub fn axis_index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The points in row-major order (last axis fastest), each with one value per axis.
+    pub fn points(&self) -> impl ExactSizeIterator<Item = &[f64]> + '_ {
+        // `max(1)` keeps `chunks_exact` valid for a grid without axes (whose point list is
+        // empty anyway).
+        self.points.chunks_exact(self.axes.len().max(1))
+    }
+
+    /// Point number `i` in row-major order, or `None` past the end.
+    pub fn point(&self, i: usize) -> Option<&[f64]> {
+        let d = self.axes.len();
+        (i < self.len()).then(|| &self.points[i * d..(i + 1) * d])
+    }
+
+    /// The per-axis indices of point number `i` (the inverse of the row-major numbering),
+    /// or `None` past the end.
+    pub fn multi_index(&self, i: usize) -> Option<Vec<usize>> {
+        if i >= self.len() {
+            return None;
+        }
+        let mut rest = i;
+        let mut index = vec![0; self.axes.len()];
+        for (d, axis) in self.axes.iter().enumerate().rev() {
+            index[d] = rest % axis.len();
+            rest /= axis.len();
+        }
+        Some(index)
+    }
+}
+
+fn check_finite(name: &'static str, value: f64) -> Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, value, "expected a finite value"))
+    }
+}
+
+/// `n` evenly spaced values from `start` to `end`, both included (`[start]` for `n = 1`,
+/// empty for `n = 0`). The last value is `end` exactly.
+///
+/// # Examples
+///
+/// ```
+/// # fn main() -> geardyn::Result<()> {
+/// assert_eq!(geardyn::analysis::linspace(0.0, 1.0, 5)?, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+/// # Ok(())
+/// # }
+/// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] naming `start` or `end` if it is not finite.
+pub fn linspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
+    check_finite("start", start)?;
+    check_finite("end", end)?;
+    Ok(match n {
+        0 => Vec::new(),
+        1 => vec![start],
+        _ => {
+            let step = (end - start) / (n - 1) as f64;
+            (0..n)
+                .map(|i| {
+                    if i == n - 1 {
+                        end
+                    } else {
+                        start + i as f64 * step
+                    }
+                })
+                .collect()
+        }
+    })
+}
+
+/// `n` geometrically spaced values from `start` to `end`, both included and both positive
+/// (evenly spaced on a log axis; `[start]` for `n = 1`, empty for `n = 0`). Unlike NumPy's
+/// `logspace` the arguments are the end values, not their exponents.
+///
+/// # Examples
+///
+/// ```
+/// # fn main() -> geardyn::Result<()> {
+/// let v = geardyn::analysis::logspace(10.0, 1000.0, 3)?;
+/// assert!((v[1] - 100.0).abs() < 1e-12 && v[2] == 1000.0);
+/// # Ok(())
+/// # }
+/// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] naming `start` or `end` if it is not positive and finite.
+pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
+    for (name, value) in [("start", start), ("end", end)] {
+        if !(value > 0.0 && value.is_finite()) {
+            return Err(Error::invalid(
+                name,
+                value,
+                "expected a positive, finite value for a logarithmic axis",
+            ));
+        }
+    }
+    let exponents = linspace(start.ln(), end.ln(), n)?;
+    let last = exponents.len().saturating_sub(1);
+    Ok(exponents
+        .into_iter()
+        .enumerate()
+        .map(|(i, e)| match i {
+            0 => start,
+            i if i == last => end,
+            _ => e.exp(),
+        })
+        .collect())
+}
+
+/// Sample times for a Poincaré section [s]: once per excitation `period` [s], starting at
+/// `t_transient` [s] (when the transient has died out) and ending at the last such time not
+/// after `t_end` [s]: `t_k = t_transient + k period` for `k = 0, 1, ...`.
+///
+/// Sampling a periodic response at these times gives one point, a period-n response n
+/// points, a chaotic one a scattered cloud: the vertical slices of a bifurcation diagram.
+/// The times are computed from `k` directly (no accumulated rounding), and a time within
+/// `1e-9` periods of `t_end` still counts, so `t_end = t_transient + 10 period` gives 11 times.
+///
+/// # Examples
+///
+/// ```
+/// # fn main() -> geardyn::Result<()> {
+/// let period = 1.0 / 30.0; // 30 Hz excitation
+/// let t = geardyn::analysis::poincare_times(0.5, period, 1.0)?;
+/// assert_eq!(t.len(), 16);
+/// assert!((t[15] - 1.0).abs() < 1e-12);
+/// # Ok(())
+/// # }
+/// ```
+///
+/// # Errors
+///
+/// [`Error::InvalidParameter`] naming `period` if it is not positive and finite,
+/// `t_transient` or `t_end` if one is not finite. `t_end < t_transient` gives no times.
+pub fn poincare_times(t_transient: f64, period: f64, t_end: f64) -> Result<Vec<f64>> {
+    check_finite("t_transient", t_transient)?;
+    check_finite("t_end", t_end)?;
+    if !(period > 0.0 && period.is_finite()) {
+        return Err(Error::invalid(
+            "period",
+            period,
+            "expected a positive, finite period [s]",
+        ));
+    }
+    if t_end < t_transient {
+        return Ok(Vec::new());
+    }
+    let count = ((t_end - t_transient) / period + 1e-9).floor();
+    if count >= 1e9 {
+        return Err(Error::invalid(
+            "period",
+            period,
+            format!("gives more than 1e9 sample times up to t_end = {t_end} [s]"),
+        ));
+    }
+    Ok((0..=count as usize)
+        .map(|k| t_transient + k as f64 * period)
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn multi_index_inverts_the_numbering() {
+        let g = Grid::new()
+            .axis("a", vec![1.0, 2.0])
+            .axis("b", vec![3.0, 4.0, 5.0])
+            .axis("c", vec![6.0, 7.0]);
+        for (i, p) in g.points().enumerate() {
+            let idx = g.multi_index(i).unwrap();
+            assert_eq!(idx[0] * 6 + idx[1] * 2 + idx[2], i);
+            assert_eq!(p, g.point(i).unwrap());
+            assert_eq!(p[1], g.axis_values("b").unwrap()[idx[1]]);
+        }
+        assert_eq!(g.multi_index(12), None);
+        assert_eq!(g.point(12), None);
+    }
+
+    #[test]
+    fn degenerate_grids_have_no_points() {
+        assert_eq!(Grid::new().len(), 0);
+        assert_eq!(Grid::new().points().count(), 0);
+        let g = Grid::new().axis("a", vec![1.0]).axis("b", vec![]);
+        assert!(g.is_empty());
+        assert_eq!(g.points().count(), 0);
+    }
+
+    #[test]
+    #[should_panic(expected = "already defined")]
+    fn duplicate_axis_names_panic() {
+        let _ = Grid::new().axis("a", vec![1.0]).axis("a", vec![2.0]);
+    }
+
+    #[test]
+    fn spacing_helpers_validate() {
+        assert!(linspace(f64::NAN, 1.0, 3).is_err());
+        assert!(logspace(0.0, 1.0, 3).is_err());
+        assert!(poincare_times(0.0, 0.0, 1.0).is_err());
+        assert!(poincare_times(0.0, 1e-12, 1e6).is_err());
+        assert!(poincare_times(1.0, 0.1, 0.5).unwrap().is_empty());
+        assert_eq!(linspace(2.0, 3.0, 1).unwrap(), vec![2.0]);
+        assert!(logspace(1.0, 2.0, 0).unwrap().is_empty());
+    }
+}
