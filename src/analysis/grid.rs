@@ -232,9 +232,9 @@ pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
         .collect())
 }
 
-/// Sample times for a Poincaré section [s]: once per excitation `period` [s], starting at
-/// `t_transient` [s] (when the transient has died out) and ending at the last such time not
-/// after `t_end` [s]: `t_k = t_transient + k period` for `k = 0, 1, ...`.
+/// Sample times for a Poincaré section \[s\]: once per excitation `period` \[s\], starting at
+/// `t_transient` \[s\] (when the transient has died out) and ending at the last such time not
+/// after `t_end` \[s\]: `t_k = t_transient + k period` for `k = 0, 1, ...`.
 ///
 /// Sampling a periodic response at these times gives one point, a period-n response n
 /// points, a chaotic one a scattered cloud: the vertical slices of a bifurcation diagram.

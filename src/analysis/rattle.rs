@@ -41,7 +41,7 @@ use crate::{Error, Result};
 /// - `drag_torque`: `T_s` [N m], non-negative (it resists the gear's forward rotation);
 /// - `base_radius_ratio`: `R_gb / R_pb` [-] (the tooth ratio `z_g / z_p`), positive;
 /// - `mean_speed`: the pinion's mean speed `Omega` [rad/s], non-negative (forward drive);
-/// - `excitation_frequency`: `f_e` [Hz], positive.
+/// - `excitation_frequency`: `f_e` \[Hz\], positive.
 ///
 /// # Examples
 ///
@@ -111,7 +111,55 @@ pub fn rattle_threshold(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use approx::assert_relative_eq;
+    use approx::{assert_abs_diff_eq, assert_relative_eq};
+
+    /// Table 1 gear.
+    const J_G: f64 = 8.3602e-3;
+    const C_S: f64 = 0.025;
+    const RATIO: f64 = 48.0 / 19.0;
+
+    fn rpm(n: f64) -> f64 {
+        n * 2.0 * PI / 60.0
+    }
+
+    #[test]
+    fn table1_at_1000_rpm_and_30_hz_rattles_above_313_1() {
+        // MODEL.md section 8.
+        let a = rattle_threshold(J_G, C_S, 0.0, RATIO, rpm(1000.0), 30.0).unwrap();
+        assert!((a - 313.1).abs() < 0.1, "A_crit = {a}");
+    }
+
+    #[test]
+    fn threshold_is_linear_in_the_mean_load() {
+        let f_e = 45.0;
+        let base = rattle_threshold(J_G, C_S, 0.0, RATIO, rpm(600.0), f_e).unwrap();
+        let double = rattle_threshold(J_G, C_S, 0.0, RATIO, rpm(1200.0), f_e).unwrap();
+        assert_relative_eq!(double, 2.0 * base, max_relative = 1e-14);
+        // A drag torque T_s counts like a speed C_s Omega = T_s R_gb / R_pb.
+        let t_s = 0.3;
+        let drag_only = rattle_threshold(J_G, C_S, t_s, RATIO, 0.0, f_e).unwrap();
+        let equivalent = rattle_threshold(J_G, C_S, 0.0, RATIO, t_s * RATIO / C_S, f_e).unwrap();
+        assert_relative_eq!(drag_only, equivalent, max_relative = 1e-14);
+        let both = rattle_threshold(J_G, C_S, t_s, RATIO, rpm(600.0), f_e).unwrap();
+        assert_relative_eq!(both, base + drag_only, max_relative = 1e-14);
+        let drag_double = rattle_threshold(J_G, C_S, 2.0 * t_s, RATIO, 0.0, f_e).unwrap();
+        assert_relative_eq!(drag_double, 2.0 * drag_only, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn unloaded_gear_rattles_at_any_excitation() {
+        let a = rattle_threshold(J_G, C_S, 0.0, RATIO, 0.0, 30.0).unwrap();
+        assert_abs_diff_eq!(a, 0.0);
+        let undamped = rattle_threshold(J_G, 0.0, 0.0, RATIO, 100.0, 30.0).unwrap();
+        assert_abs_diff_eq!(undamped, 0.0);
+    }
+
+    #[test]
+    fn high_frequency_limit_is_inertia_only() {
+        // w -> infinity: A_crit -> (C_s Omega + T_s R_gb/R_pb) / J_g.
+        let a = rattle_threshold(J_G, C_S, 0.1, RATIO, 50.0, 1e9).unwrap();
+        assert_relative_eq!(a, (C_S * 50.0 + 0.1 * RATIO) / J_G, max_relative = 1e-12);
+    }
 
     #[test]
     fn contact_force_of_the_derivation_touches_zero_at_the_threshold() {

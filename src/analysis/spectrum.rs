@@ -150,7 +150,7 @@ impl SpectrumAnalyzer {
         self.plan = Some(plan);
     }
 
-    /// The one-sided amplitude spectrum of `signal`, sampled at `sample_rate` [Hz].
+    /// The one-sided amplitude spectrum of `signal`, sampled at `sample_rate` \[Hz\].
     ///
     /// The plan and buffers are kept, so analysing further signals of the same length
     /// allocates only the returned [`Spectrum`].
@@ -222,7 +222,13 @@ impl SpectrumAnalyzer {
         }
         let resolution = sample_rate / len as f64;
         let frequencies = (0..amplitudes.len())
-            .map(|k| k as f64 * resolution)
+            .map(|k| {
+                if Some(k) == nyquist {
+                    0.5 * sample_rate
+                } else {
+                    k as f64 * sample_rate / len as f64
+                }
+            })
             .collect();
         Ok(Spectrum {
             frequencies,
@@ -238,7 +244,7 @@ impl SpectrumAnalyzer {
 }
 
 /// One-shot form of [`SpectrumAnalyzer::analyze`]: the one-sided amplitude spectrum of
-/// `signal` sampled at `sample_rate` [Hz] with `window`, the mean removed first if
+/// `signal` sampled at `sample_rate` \[Hz\] with `window`, the mean removed first if
 /// `detrend`. Use a [`SpectrumAnalyzer`] to analyse many signals.
 ///
 /// # Examples
@@ -274,12 +280,15 @@ pub fn amplitude_spectrum(
 /// transform's rounding errors (about `1e-16` relative).
 const PEAK_FLOOR: f64 = 1e-12;
 
+/// Bins closer than this fraction of the resolution to a band edge count as inside the band.
+const BAND_EDGE_SLACK: f64 = 1e-9;
+
 /// A local maximum of a [`Spectrum`], from [`Spectrum::peaks`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Peak {
     /// Index of the bin holding the maximum.
     pub bin: usize,
-    /// Frequency [Hz], refined by interpolating a parabola through the logarithms of the
+    /// Frequency \[Hz\], refined by interpolating a parabola through the logarithms of the
     /// amplitudes of the bin and its two neighbours (exact for a Gaussian peak shape, and
     /// within a few hundredths of a bin for a tone under the Hann window); the bin's own
     /// frequency at the ends of the axis.
@@ -339,7 +348,7 @@ pub struct Spectrum {
 }
 
 impl Spectrum {
-    /// Bin frequencies `k f_s / N` [Hz], from 0 up to Nyquist (`f_s / 2`, included for an
+    /// Bin frequencies `k f_s / N` \[Hz\], from 0 up to Nyquist (`f_s / 2`, included for an
     /// even number of samples).
     pub fn frequencies(&self) -> &[f64] {
         &self.frequencies
@@ -350,12 +359,12 @@ impl Spectrum {
         &self.amplitudes
     }
 
-    /// Frequency resolution (bin spacing) `f_s / N` [Hz].
+    /// Frequency resolution (bin spacing) `f_s / N` \[Hz\].
     pub fn resolution(&self) -> f64 {
         self.resolution
     }
 
-    /// The sample rate of the analysed signal [Hz].
+    /// The sample rate of the analysed signal \[Hz\].
     pub fn sample_rate(&self) -> f64 {
         self.sample_rate
     }
@@ -386,7 +395,7 @@ impl Spectrum {
     }
 
     /// Equivalent noise bandwidth `B = N sum(w^2) / sum(w)^2` of the window as applied
-    /// [bins] (1 for the rectangular window, 1.5 for Hann).
+    /// \[bins\] (1 for the rectangular window, 1.5 for Hann).
     pub fn noise_bandwidth(&self) -> f64 {
         self.noise_bandwidth
     }
@@ -421,13 +430,18 @@ impl Spectrum {
                 format!("expected less than f_hi = {f_hi} [Hz]"),
             ));
         }
-        let start = self.frequencies.partition_point(|&f| f < f_lo);
-        let end = self.frequencies.partition_point(|&f| f <= f_hi);
+        // Bins within a rounding error of an edge belong to the band, so that edges
+        // computed as multiples of the resolution catch their bins.
+        let slack = BAND_EDGE_SLACK * self.resolution;
+        let start = self.frequencies.partition_point(|&f| f < f_lo - slack);
+        let end = self.frequencies.partition_point(|&f| f <= f_hi + slack);
         Ok(start..end.max(start))
     }
 
     /// Mean-square power of the signal in the band `f_lo <= f <= f_hi` [signal unit^2]:
-    /// `sum_k P_k` over the bins in the band (see the type's docs for `P_k`).
+    /// `sum_k P_k` over the bins in the band (see the type's docs for `P_k`). Both edges are
+    /// included, with a slack of `1e-9` bins for rounding, so `band_energy(0.0, f_s / 2.0)`
+    /// covers the whole axis.
     ///
     /// Over the whole axis it is the signal's mean square for a rectangular window
     /// (Parseval), and its variance when the spectrum was detrended. For other windows the
@@ -450,7 +464,7 @@ impl Spectrum {
     ///
     /// When the band holds neither the DC nor the Nyquist bin this is
     /// `sqrt(sum_k a_k^2 / B)`: the plain root-sum-square of the bin amplitudes corrected by
-    /// the window's noise bandwidth `B` [bins] (a windowed tone spreads over its main lobe,
+    /// the window's noise bandwidth `B` \[bins\] (a windowed tone spreads over its main lobe,
     /// with `sum a_k^2 = B a^2`). So a tone of amplitude `a` whose main lobe lies in the band
     /// reads `a`, several tones `sqrt(sum a_i^2)`, for every window. (A constant `c`, in the
     /// DC bin, reads `sqrt(2) |c|` under this definition.)
@@ -462,7 +476,7 @@ impl Spectrum {
         Ok((2.0 * self.band_energy(f_lo, f_hi)?).sqrt())
     }
 
-    /// Index of the bin nearest to `frequency` [Hz].
+    /// Index of the bin nearest to `frequency` \[Hz\].
     ///
     /// # Errors
     ///
@@ -491,7 +505,7 @@ impl Spectrum {
     }
 
     /// The `count` largest local maxima, largest first, each at least
-    /// `min_separation` [Hz] from every larger one that was kept.
+    /// `min_separation` \[Hz\] from every larger one that was kept.
     ///
     /// A bin is a local maximum when its amplitude is larger than its left neighbour's and
     /// not smaller than its right neighbour's (so a flat top of two equal bins counts
@@ -542,7 +556,7 @@ impl Spectrum {
     }
 
     /// Frequency of the vertex of the parabola through the log-amplitudes of bins
-    /// `k - 1, k, k + 1` [Hz]; a plain parabola through the amplitudes when a neighbour is
+    /// `k - 1, k, k + 1` \[Hz\]; a plain parabola through the amplitudes when a neighbour is
     /// negligible (a bin-centred tone under the rectangular window).
     fn interpolated_frequency(&self, k: usize) -> f64 {
         let a = &self.amplitudes;

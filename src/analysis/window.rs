@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 /// window, 1 for Hann and Hamming, 2 for Blackman, 4 for the flat top), and the amplitude
 /// scaling by the coherent gain reads its amplitude exactly.
 ///
-/// | window | `a_k` | leakage of a bin-centred tone, each side [bins] | noise bandwidth [bins] | worst scalloping loss |
+/// | window | `a_k` | leakage of a bin-centred tone, each side \[bins\] | noise bandwidth \[bins\] | worst scalloping loss |
 /// |---|---|---|---|---|
 /// | `Rectangular` | 1 | 0 | 1 | 36 % (3.9 dB) |
 /// | `Hann` (default) | 0.5, 0.5 | 1 | 1.5 | 15 % (1.4 dB) |
@@ -113,7 +113,7 @@ impl Window {
         self.cosine_coefficients()[0]
     }
 
-    /// Equivalent noise bandwidth `N sum(w^2) / sum(w)^2` [bins] in the limit of long
+    /// Equivalent noise bandwidth `N sum(w^2) / sum(w)^2` \[bins\] in the limit of long
     /// windows, `(a_0^2 + sum_{k>0} a_k^2 / 2) / a_0^2`; exact for lengths longer than twice
     /// the number of cosine terms. [`Spectrum::noise_bandwidth`](super::Spectrum::noise_bandwidth)
     /// reports the value for the actual length.
