@@ -24,6 +24,8 @@
 //! The drive flank closes when the dynamic transmission error exceeds half the backlash,
 //! the coast flank when it falls below minus half the backlash. See `docs/theory.md`.
 #![warn(missing_docs)]
+// The house idiom `!(x > 0.0)` rejects NaN together with the out-of-range values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod error;
 pub use error::{Error, IntegrationError, Result};
@@ -42,3 +44,11 @@ pub use friction::*;
 
 pub mod analysis;
 pub mod ode;
+
+mod pair;
+pub use pair::*;
+
+#[cfg(feature = "serde")]
+pub mod scenario;
+#[cfg(feature = "serde")]
+pub use scenario::Scenario;

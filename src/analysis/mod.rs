@@ -1,12 +1,14 @@
-//! Post-processing of simulated responses: spectra, the closed-form rattle threshold,
-//! parameter sweeps.
+//! Post-processing of simulated responses: spectra, rattle metrics, the closed-form rattle
+//! threshold, parameter sweeps.
 //!
-//! Nothing here knows the gear-pair model: the functions take plain sample slices,
-//! parameters and closures, so they serve any simulation.
+//! Apart from [`RattleMetrics`], which reads a gear-pair [`Response`](crate::Response),
+//! the functions take plain sample slices, parameters and closures, so they serve any
+//! simulation.
 //!
 //! | item | what it does |
 //! |---|---|
 //! | [`Spectrum`], [`SpectrumAnalyzer`], [`Window`] | one-sided amplitude spectrum of a uniformly sampled real signal, band amplitudes and energies, peaks |
+//! | [`RattleMetrics`] | impacts per flank and per cycle, impact velocities and energies, single-sided sequences, contact-time fractions, rattle index, force RMS |
 //! | [`rattle_threshold`] | the excitation amplitude above which the drive flank unloads (rattle onset) |
 //! | [`sweep`], [`Parallelism`] | run a closure over a list of parameter points, sequentially or on a local thread pool |
 //! | [`Grid`], [`linspace`], [`logspace`] | cartesian parameter grids |
@@ -37,12 +39,14 @@
 //! ```
 
 mod grid;
+mod metrics;
 mod rattle;
 mod spectrum;
 mod sweep;
 mod window;
 
 pub use grid::{Grid, linspace, logspace, poincare_times};
+pub use metrics::RattleMetrics;
 pub use rattle::rattle_threshold;
 pub use spectrum::{Peak, Spectrum, SpectrumAnalyzer, amplitude_spectrum};
 pub use sweep::{Parallelism, sweep};

@@ -1,0 +1,65 @@
+//! Gear-pair benchmarks: one right-hand-side evaluation, and the paper's idling case
+//! (Table 1, mu = 0, 1000 rpm, A = 1000 rad/s^2, f_e = 30 Hz) for 0.2 s at rtol = 1e-6.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use geardyn::ode::OdeSystem;
+use geardyn::{CoulombFriction, GearPair, Simulation};
+
+fn paper_pair(friction: CoulombFriction) -> GearPair {
+    GearPair::builder().friction(friction).build().unwrap()
+}
+
+fn rhs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("gear_pair_rhs");
+    for (name, friction) in [
+        ("mu=0", CoulombFriction::none()),
+        ("mu=0.06", CoulombFriction::paper()),
+    ] {
+        let pair = paper_pair(friction);
+        // Drive flank engaged 2 um deep, closing at 1 mm/s, lateral motion non-zero.
+        let mut y = pair.initial_state();
+        y[0] = -(pair.half_backlash() + 2e-6);
+        y[3] = 1e-7;
+        y[5] = -1e-3;
+        y[6] = 1e-4;
+        let mut dy = vec![0.0; y.len()];
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                pair.rhs(black_box(0.0123), black_box(&y), &mut dy);
+                black_box(&dy);
+            })
+        });
+    }
+    group.finish();
+}
+
+fn paper_case(c: &mut Criterion) {
+    let pair = paper_pair(CoulombFriction::none());
+    let sim = Simulation::new(0.2).rtol(1e-6).atol(1e-12);
+    let r = pair.simulate(&sim).unwrap();
+    println!(
+        "paper case 0.2 s, rtol 1e-6: {} rhs evaluations, {} steps ({} accepted, {} rejected), {} events",
+        r.stats.rhs_evals, r.stats.steps, r.stats.accepted, r.stats.rejected, r.stats.events
+    );
+    let mut group = c.benchmark_group("gear_pair_simulate");
+    group.sample_size(20);
+    group.bench_function("paper_0.2s_rtol1e-6", |b| {
+        b.iter(|| black_box(pair.simulate(black_box(&sim)).unwrap()))
+    });
+    let streamed = sim.clone();
+    group.bench_function("paper_0.2s_rtol1e-6_streamed", |b| {
+        b.iter(|| {
+            let mut max = 0.0f64;
+            let summary = pair
+                .simulate_with(&streamed, &mut |s: &geardyn::Sample| max = max.max(s.dte))
+                .unwrap();
+            black_box((max, summary))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rhs, paper_case);
+criterion_main!(benches);

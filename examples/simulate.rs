@@ -1,0 +1,42 @@
+//! Runs one scenario file and writes its response as CSV.
+//!
+//! ```sh
+//! cargo run --release --example simulate -- examples/scenarios/paper.toml out/paper.csv
+//! ```
+//!
+//! The scenario format (TOML, SI units) is documented on `geardyn::Scenario`; the paper's
+//! idling case is in `examples/scenarios/paper.toml`. The CSV columns start with
+//! `t,dte,dte_rate,theta_g,omega_g,x_p,x_g,y_p,y_g,force_drive,force_coast,k_drive,k_coast`.
+
+use geardyn::{Flank, Scenario};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let [scenario_path, csv_path] = args.as_slice() else {
+        eprintln!("usage: simulate SCENARIO.toml OUT.csv");
+        eprintln!("example: simulate examples/scenarios/paper.toml out/paper.csv");
+        std::process::exit(2);
+    };
+    let scenario = Scenario::from_file(scenario_path)?;
+    let pair = scenario.pair()?;
+    let sim = scenario.simulation()?;
+    let started = std::time::Instant::now();
+    let response = pair.simulate(&sim)?;
+    let elapsed = started.elapsed();
+    response.write_csv(csv_path)?;
+    println!(
+        "simulated {} s of {scenario_path} in {:.1} ms ({} steps, {} rejected, {} rhs evaluations)",
+        sim.end() - sim.start(),
+        elapsed.as_secs_f64() * 1e3,
+        response.stats.accepted,
+        response.stats.rejected,
+        response.stats.rhs_evals
+    );
+    println!(
+        "impacts: {} on the drive flank, {} on the coast flank",
+        response.impacts_on(Flank::Drive).count(),
+        response.impacts_on(Flank::Coast).count()
+    );
+    println!("wrote {} rows to {csv_path}", response.len());
+    Ok(())
+}

@@ -1,0 +1,297 @@
+//! The `GearPair` builder.
+
+use std::sync::Arc;
+
+use super::model::GearPair;
+use crate::{
+    ConstantStiffness, ContactLaw, CoulombFriction, DionContact, Error, Flank, GearGeometry,
+    LinearRamp, LoadSharing, MeshStiffness, PinionDrive, PrescribedMotion, RectangularStiffness,
+    Result,
+};
+
+/// Which mesh stiffness model the builder puts in the pair.
+#[derive(Debug, Clone)]
+#[non_exhaustive]
+pub enum StiffnessChoice {
+    /// The rectangular time-varying, asymmetric model with double- and single-tooth
+    /// stiffness [N/m] (MODEL.md section 2).
+    TimeVarying {
+        /// Stiffness in double-tooth contact `K_d` [N/m].
+        k_double: f64,
+        /// Stiffness in single-tooth contact `K_s` [N/m].
+        k_single: f64,
+    },
+    /// The time-invariant mean `K_mean = K_d (sigma - 1) + K_s (2 - sigma)` (paper eq. 16).
+    Mean {
+        /// Stiffness in double-tooth contact `K_d` [N/m].
+        k_double: f64,
+        /// Stiffness in single-tooth contact `K_s` [N/m].
+        k_single: f64,
+    },
+    /// A constant stiffness [N/m] on both flanks.
+    Constant(f64),
+    /// A user model.
+    Custom(Arc<dyn MeshStiffness>),
+}
+
+/// Builder of a [`GearPair`]; start from [`GearPair::builder`].
+///
+/// Setters are infallible and chainable; [`GearPairBuilder::build`] validates every field
+/// and the fields against each other.
+#[must_use]
+#[derive(Debug, Clone)]
+pub struct GearPairBuilder {
+    geometry: GearGeometry,
+    stiffness: StiffnessChoice,
+    contact: Arc<dyn ContactLaw>,
+    friction: CoulombFriction,
+    sharing: Arc<dyn LoadSharing>,
+    inertia: [f64; 2],
+    mass: [f64; 2],
+    bearing_stiffness: [f64; 4],
+    bearing_damping: [f64; 4],
+    shaft_damping: f64,
+    drag_torque: f64,
+    drive: PinionDrive,
+}
+
+impl GearPair {
+    /// A builder holding the paper's Table 1 parameters and idling excitation.
+    ///
+    /// Defaults (Chen, Shao & Lim 2012, Table 1 and section 3):
+    ///
+    /// | setter | default |
+    /// |---|---|
+    /// | [`geometry`](GearPairBuilder::geometry) | [`GearGeometry::table1`]: m = 2 mm, 19/48 teeth, 20 deg, h_a = 1 |
+    /// | stiffness | [`time_varying_stiffness`](GearPairBuilder::time_varying_stiffness)`(10.3e8, 6.2e8)` N/m |
+    /// | [`contact`](GearPairBuilder::contact) | [`DionContact::paper`]: eta = 20 um, eps = 1 um, Delta = 4/3, C_m = 67 N s/m |
+    /// | [`friction`](GearPairBuilder::friction) | [`CoulombFriction::paper`]: mu = 0.06, regularized sign |
+    /// | [`load_sharing`](GearPairBuilder::load_sharing) | [`LinearRamp`] |
+    /// | [`inertia`](GearPairBuilder::inertia) | J_p = 4.3659e-4, J_g = 8.3602e-3 kg m^2 |
+    /// | [`masses`](GearPairBuilder::masses) | m_p = 0.96, m_g = 2.88 kg |
+    /// | [`bearing_stiffness`](GearPairBuilder::bearing_stiffness) | 6.56e7 N/m in all four directions |
+    /// | [`bearing_damping`](GearPairBuilder::bearing_damping) | 1.8e5 N s/m in all four directions |
+    /// | [`shaft_damping`](GearPairBuilder::shaft_damping) | C_s = 0.025 N m s/rad |
+    /// | [`drag_torque`](GearPairBuilder::drag_torque) | T_s = 0 N m |
+    /// | [`drive`](GearPairBuilder::drive) | [`PrescribedMotion::paper`]: 1000 rpm, A = 1000 rad/s^2, f_e = 30 Hz |
+    ///
+    /// # Examples
+    /// ```
+    /// use geardyn::{CoulombFriction, GearPair, PrescribedMotion};
+    /// let pair = GearPair::builder()
+    ///     .mean_stiffness(10.3e8, 6.2e8)
+    ///     .friction(CoulombFriction::none())
+    ///     .drive(PrescribedMotion::new(0.0, 1000.0, 60.0, 0.0)?)
+    ///     .build()?;
+    /// assert_eq!(pair.mass(), [0.96, 2.88]);
+    /// # Ok::<(), geardyn::Error>(())
+    /// ```
+    pub fn builder() -> GearPairBuilder {
+        GearPairBuilder {
+            geometry: GearGeometry::table1(),
+            stiffness: StiffnessChoice::TimeVarying {
+                k_double: 10.3e8,
+                k_single: 6.2e8,
+            },
+            contact: Arc::new(DionContact::paper()),
+            friction: CoulombFriction::paper(),
+            sharing: Arc::new(LinearRamp),
+            inertia: [4.3659e-4, 8.3602e-3],
+            mass: [0.96, 2.88],
+            bearing_stiffness: [6.56e7; 4],
+            bearing_damping: [1.8e5; 4],
+            shaft_damping: 0.025,
+            drag_torque: 0.0,
+            drive: PinionDrive::Prescribed(PrescribedMotion::paper()),
+        }
+    }
+}
+
+impl GearPairBuilder {
+    /// The gear geometry.
+    pub fn geometry(mut self, geometry: GearGeometry) -> Self {
+        self.geometry = geometry;
+        self
+    }
+    /// The rectangular time-varying, asymmetric stiffness with `K_d`, `K_s` [N/m].
+    pub fn time_varying_stiffness(mut self, k_double: f64, k_single: f64) -> Self {
+        self.stiffness = StiffnessChoice::TimeVarying { k_double, k_single };
+        self
+    }
+    /// The time-invariant mean stiffness `K_mean` of `K_d`, `K_s` [N/m] (paper eq. 16).
+    pub fn mean_stiffness(mut self, k_double: f64, k_single: f64) -> Self {
+        self.stiffness = StiffnessChoice::Mean { k_double, k_single };
+        self
+    }
+    /// A constant stiffness [N/m] on both flanks.
+    pub fn constant_stiffness(mut self, stiffness: f64) -> Self {
+        self.stiffness = StiffnessChoice::Constant(stiffness);
+        self
+    }
+    /// Any stiffness model, for example a [`TabulatedStiffness`](crate::TabulatedStiffness)
+    /// from FEM data.
+    pub fn stiffness_model(mut self, model: impl MeshStiffness + 'static) -> Self {
+        self.stiffness = StiffnessChoice::Custom(Arc::new(model));
+        self
+    }
+    /// The stiffness choice as a value (used by sweeps and scenario files).
+    pub fn stiffness(mut self, choice: StiffnessChoice) -> Self {
+        self.stiffness = choice;
+        self
+    }
+    /// The contact force law; it also sets the backlash.
+    pub fn contact(mut self, law: impl ContactLaw + 'static) -> Self {
+        self.contact = Arc::new(law);
+        self
+    }
+    /// Tooth friction.
+    pub fn friction(mut self, friction: CoulombFriction) -> Self {
+        self.friction = friction;
+        self
+    }
+    /// Load sharing between the tooth pairs in contact.
+    pub fn load_sharing(mut self, sharing: impl LoadSharing + 'static) -> Self {
+        self.sharing = Arc::new(sharing);
+        self
+    }
+    /// Moments of inertia of pinion and gear [kg m^2].
+    pub fn inertia(mut self, pinion: f64, gear: f64) -> Self {
+        self.inertia = [pinion, gear];
+        self
+    }
+    /// Masses of pinion and gear [kg].
+    pub fn masses(mut self, pinion: f64, gear: f64) -> Self {
+        self.mass = [pinion, gear];
+        self
+    }
+    /// The same bearing stiffness [N/m] in all four lateral directions.
+    pub fn bearing_stiffness(mut self, stiffness: f64) -> Self {
+        self.bearing_stiffness = [stiffness; 4];
+        self
+    }
+    /// Bearing stiffness [N/m] per direction, `[pinion_x, gear_x, pinion_y, gear_y]`.
+    pub fn bearing_stiffness_each(mut self, stiffness: [f64; 4]) -> Self {
+        self.bearing_stiffness = stiffness;
+        self
+    }
+    /// The same bearing damping [N s/m] in all four lateral directions.
+    pub fn bearing_damping(mut self, damping: f64) -> Self {
+        self.bearing_damping = [damping; 4];
+        self
+    }
+    /// Bearing damping [N s/m] per direction, `[pinion_x, gear_x, pinion_y, gear_y]`.
+    pub fn bearing_damping_each(mut self, damping: [f64; 4]) -> Self {
+        self.bearing_damping = damping;
+        self
+    }
+    /// Damping of the gear-shaft interface `C_s` [N m s/rad].
+    pub fn shaft_damping(mut self, damping: f64) -> Self {
+        self.shaft_damping = damping;
+        self
+    }
+    /// Constant drag torque `T_s` on the gear [N m], resisting forward rotation.
+    pub fn drag_torque(mut self, torque: f64) -> Self {
+        self.drag_torque = torque;
+        self
+    }
+    /// The pinion drive: a [`PrescribedMotion`] or a [`PinionDrive::torque`].
+    pub fn drive(mut self, drive: impl Into<PinionDrive>) -> Self {
+        self.drive = drive.into();
+        self
+    }
+
+    /// Validates the fields and builds the pair.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first invalid field: non-positive or
+    /// non-finite inertias, masses or bearing stiffnesses; negative or non-finite damping;
+    /// a non-finite drag torque; and every error of the stiffness model's constructor.
+    pub fn build(self) -> Result<GearPair> {
+        let positive = |name: &'static str, v: f64| -> Result<()> {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::invalid(name, v, "must be finite and positive"))
+            }
+        };
+        let non_negative = |name: &'static str, v: f64| -> Result<()> {
+            if v >= 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::invalid(name, v, "must be finite and non-negative"))
+            }
+        };
+        positive("pinion_inertia", self.inertia[0])?;
+        positive("gear_inertia", self.inertia[1])?;
+        positive("pinion_mass", self.mass[0])?;
+        positive("gear_mass", self.mass[1])?;
+        const K_NAMES: [&str; 4] = [
+            "bearing_stiffness.pinion_x",
+            "bearing_stiffness.gear_x",
+            "bearing_stiffness.pinion_y",
+            "bearing_stiffness.gear_y",
+        ];
+        const C_NAMES: [&str; 4] = [
+            "bearing_damping.pinion_x",
+            "bearing_damping.gear_x",
+            "bearing_damping.pinion_y",
+            "bearing_damping.gear_y",
+        ];
+        for j in 0..4 {
+            positive(K_NAMES[j], self.bearing_stiffness[j])?;
+            non_negative(C_NAMES[j], self.bearing_damping[j])?;
+        }
+        non_negative("shaft_damping", self.shaft_damping)?;
+        if !self.drag_torque.is_finite() {
+            return Err(Error::invalid(
+                "drag_torque",
+                self.drag_torque,
+                "must be finite",
+            ));
+        }
+        let stiffness: Arc<dyn MeshStiffness> =
+            match self.stiffness {
+                StiffnessChoice::TimeVarying { k_double, k_single } => Arc::new(
+                    RectangularStiffness::new(&self.geometry, k_double, k_single)?,
+                ),
+                StiffnessChoice::Mean { k_double, k_single } => Arc::new(
+                    ConstantStiffness::mean_of(&self.geometry, k_double, k_single)?,
+                ),
+                StiffnessChoice::Constant(k) => Arc::new(ConstantStiffness::new(k)?),
+                StiffnessChoice::Custom(model) => model,
+            };
+        let geometry = self.geometry;
+        let gradient = [
+            geometry.gap_gradient(Flank::Drive),
+            geometry.gap_gradient(Flank::Coast),
+        ];
+        let rpb = geometry.pinion_base_radius();
+        let rgb = geometry.gear_base_radius();
+        let jumps = [
+            stiffness.jump_angles(Flank::Drive),
+            stiffness.jump_angles(Flank::Coast),
+        ];
+        let boundaries = self.contact.zone_boundaries().to_vec();
+        let has_friction = self.friction.coefficient() > 0.0;
+        Ok(GearPair {
+            geometry,
+            stiffness,
+            contact: self.contact,
+            friction: self.friction,
+            sharing: self.sharing,
+            inertia: self.inertia,
+            mass: self.mass,
+            bearing_stiffness: self.bearing_stiffness,
+            bearing_damping: self.bearing_damping,
+            shaft_damping: self.shaft_damping,
+            drag_torque: self.drag_torque,
+            drive: self.drive,
+            rpb,
+            rgb,
+            gradient,
+            boundaries,
+            jumps,
+            has_friction,
+        })
+    }
+}

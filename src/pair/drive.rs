@@ -1,0 +1,320 @@
+//! The pinion drive: prescribed motion (the paper's idling case) or an applied torque.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::sync::Arc;
+
+use crate::{Error, Result};
+
+/// Prescribed pinion motion around a mean speed: `thetaddot_p = A sin(2 pi f_e t)`.
+///
+/// Integrating twice, with `w = 2 pi f_e`,
+/// `thetadot_p = Omega - (A / w) cos(w t)` and
+/// `theta_p = theta_p0 + Omega t - (A / w^2) sin(w t)`.
+///
+/// # References
+/// Chen, Shao & Lim (2012), eq. 17; MODEL.md section 6.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrescribedMotion {
+    mean_speed: f64,
+    amplitude: f64,
+    frequency: f64,
+    initial_angle: f64,
+    omega: f64,
+}
+
+impl PrescribedMotion {
+    /// Motion with mean speed `Omega` [rad/s], acceleration amplitude `A` [rad/s^2],
+    /// excitation frequency `f_e` [Hz] and pinion angle `theta_p0` [rad] at `t = 0`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] if a value is not finite, if `A` is negative or if
+    /// `f_e` is not positive.
+    ///
+    /// # Examples
+    /// ```
+    /// use geardyn::PrescribedMotion;
+    /// let m = PrescribedMotion::new(0.0, 1000.0, 30.0, 0.0)?;
+    /// assert!(m.speed(0.0) < 0.0); // thetadot_p(0) = -A / w
+    /// # Ok::<(), geardyn::Error>(())
+    /// ```
+    pub fn new(
+        mean_speed: f64,
+        accel_amplitude: f64,
+        excitation_frequency: f64,
+        initial_angle: f64,
+    ) -> Result<Self> {
+        if !mean_speed.is_finite() {
+            return Err(Error::invalid("mean_speed", mean_speed, "must be finite"));
+        }
+        if !(accel_amplitude >= 0.0) || !accel_amplitude.is_finite() {
+            return Err(Error::invalid(
+                "accel_amplitude",
+                accel_amplitude,
+                "must be finite and non-negative",
+            ));
+        }
+        if !(excitation_frequency > 0.0) || !excitation_frequency.is_finite() {
+            return Err(Error::invalid(
+                "excitation_frequency",
+                excitation_frequency,
+                "must be finite and positive",
+            ));
+        }
+        if !initial_angle.is_finite() {
+            return Err(Error::invalid(
+                "initial_angle",
+                initial_angle,
+                "must be finite",
+            ));
+        }
+        Ok(Self {
+            mean_speed,
+            amplitude: accel_amplitude,
+            frequency: excitation_frequency,
+            initial_angle,
+            omega: 2.0 * PI * excitation_frequency,
+        })
+    }
+
+    /// The paper's idling case: 1000 rpm, `A = 1000 rad/s^2`, `f_e = 30 Hz`, `theta_p0 = 0`.
+    pub fn paper() -> Self {
+        Self::new(1000.0 * PI / 30.0, 1000.0, 30.0, 0.0).expect("valid preset")
+    }
+
+    /// Mean speed `Omega` [rad/s].
+    pub fn mean_speed(&self) -> f64 {
+        self.mean_speed
+    }
+    /// Acceleration amplitude `A` [rad/s^2].
+    pub fn accel_amplitude(&self) -> f64 {
+        self.amplitude
+    }
+    /// Excitation frequency `f_e` [Hz].
+    pub fn excitation_frequency(&self) -> f64 {
+        self.frequency
+    }
+    /// Pinion angle at `t = 0` [rad].
+    pub fn initial_angle(&self) -> f64 {
+        self.initial_angle
+    }
+
+    /// Pinion angle `theta_p(t)` [rad].
+    #[inline]
+    pub fn angle(&self, t: f64) -> f64 {
+        let w = self.omega;
+        self.initial_angle + self.mean_speed * t - self.amplitude / (w * w) * (w * t).sin()
+    }
+
+    /// Pinion speed `thetadot_p(t)` [rad/s].
+    #[inline]
+    pub fn speed(&self, t: f64) -> f64 {
+        self.mean_speed - self.amplitude / self.omega * (self.omega * t).cos()
+    }
+
+    /// Pinion acceleration `thetaddot_p(t)` [rad/s^2].
+    #[inline]
+    pub fn acceleration(&self, t: f64) -> f64 {
+        self.amplitude * (self.omega * t).sin()
+    }
+
+    /// Angle, speed and acceleration at `t`, sharing one `sin_cos`.
+    #[inline]
+    pub(crate) fn kinematics(&self, t: f64) -> (f64, f64, f64) {
+        let w = self.omega;
+        let (s, c) = (w * t).sin_cos();
+        let a_w = self.amplitude / w;
+        (
+            self.initial_angle + self.mean_speed * t - a_w / w * s,
+            self.mean_speed - a_w * c,
+            self.amplitude * s,
+        )
+    }
+
+    /// The times in `(t0, t1)` at which the pinion angle passes `phase + k * period` for
+    /// any integer `k`, appended to `out` in increasing order.
+    ///
+    /// `theta_p(t)` is split into pieces on which it is monotonic (between the zeros of
+    /// `thetadot_p`), and each crossing is found by bisection to the resolution of `t`.
+    pub(crate) fn crossing_times(
+        &self,
+        phase: f64,
+        period: f64,
+        t0: f64,
+        t1: f64,
+        out: &mut Vec<f64>,
+    ) {
+        if !(t1 > t0) || !(period > 0.0) {
+            return;
+        }
+        let w = self.omega;
+        // Critical points: cos(w t) = Omega w / A.
+        let mut cuts = vec![t0];
+        if self.amplitude > 0.0 {
+            let c = self.mean_speed * w / self.amplitude;
+            if c.abs() < 1.0 {
+                let base = c.acos();
+                let t_cycle = 2.0 * PI / w;
+                let k0 = (t0 / t_cycle).floor() - 1.0;
+                let mut k = k0;
+                loop {
+                    let start = k * t_cycle;
+                    if start > t1 {
+                        break;
+                    }
+                    for r in [base / w, (2.0 * PI - base) / w] {
+                        let tc = start + r;
+                        if tc > t0 && tc < t1 {
+                            cuts.push(tc);
+                        }
+                    }
+                    k += 1.0;
+                }
+            }
+        }
+        cuts.push(t1);
+        cuts.sort_by(f64::total_cmp);
+        for piece in cuts.windows(2) {
+            let (a, b) = (piece[0], piece[1]);
+            let (ta, tb) = (self.angle(a), self.angle(b));
+            let (lo, hi) = if ta <= tb { (ta, tb) } else { (tb, ta) };
+            let k_lo = ((lo - phase) / period).ceil() as i64;
+            let k_hi = ((hi - phase) / period).floor() as i64;
+            let rising = tb >= ta;
+            let mut found: Vec<f64> = Vec::new();
+            for k in k_lo..=k_hi {
+                let target = phase + k as f64 * period;
+                if let Some(t) = self.bisect(target, a, b, rising)
+                    && t > t0
+                    && t < t1
+                {
+                    found.push(t);
+                }
+            }
+            if !rising {
+                found.reverse();
+            }
+            out.extend(found);
+        }
+    }
+
+    /// Solves `theta_p(t) = target` on `[a, b]`, where `theta_p` is monotonic.
+    fn bisect(&self, target: f64, mut a: f64, mut b: f64, rising: bool) -> Option<f64> {
+        let f = |t: f64| {
+            let d = self.angle(t) - target;
+            if rising { d } else { -d }
+        };
+        let (fa, fb) = (f(a), f(b));
+        if fa > 0.0 || fb < 0.0 {
+            return None;
+        }
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            if f(m) < 0.0 {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        Some(0.5 * (a + b))
+    }
+}
+
+/// A user-supplied pinion torque `T_p(t)` [N m].
+pub type TorqueFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
+
+/// How the pinion is driven.
+#[derive(Clone)]
+#[non_exhaustive]
+pub enum PinionDrive {
+    /// The pinion follows a prescribed motion; its torsional equation only reports the
+    /// torque needed to drive it. The paper's idling case.
+    Prescribed(PrescribedMotion),
+    /// A torque `T_p(t)` [N m] is applied to the pinion and its torsional equation is
+    /// integrated.
+    Torque(TorqueFn),
+}
+
+impl PinionDrive {
+    /// An applied torque from a closure.
+    ///
+    /// # Examples
+    /// ```
+    /// use geardyn::PinionDrive;
+    /// let drive = PinionDrive::torque(|t| 2.0 + (100.0 * t).sin());
+    /// assert!(matches!(drive, PinionDrive::Torque(_)));
+    /// ```
+    pub fn torque(f: impl Fn(f64) -> f64 + Send + Sync + 'static) -> Self {
+        PinionDrive::Torque(Arc::new(f))
+    }
+}
+
+impl fmt::Debug for PinionDrive {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PinionDrive::Prescribed(m) => f.debug_tuple("Prescribed").field(m).finish(),
+            PinionDrive::Torque(_) => f.write_str("Torque(<fn>)"),
+        }
+    }
+}
+
+impl From<PrescribedMotion> for PinionDrive {
+    fn from(m: PrescribedMotion) -> Self {
+        PinionDrive::Prescribed(m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn kinematics_are_consistent() {
+        let m = PrescribedMotion::new(50.0, 1000.0, 30.0, 0.3).unwrap();
+        for &t in &[0.0, 0.01, 0.0123, 0.2] {
+            let h = 1e-6;
+            let d = (m.angle(t + h) - m.angle(t - h)) / (2.0 * h);
+            assert_relative_eq!(d, m.speed(t), max_relative = 1e-7);
+            let a = (m.speed(t + h) - m.speed(t - h)) / (2.0 * h);
+            assert_relative_eq!(a, m.acceleration(t), epsilon = 1e-4);
+            let (th, om, al) = m.kinematics(t);
+            assert_relative_eq!(th, m.angle(t), max_relative = 1e-14);
+            assert_relative_eq!(om, m.speed(t), max_relative = 1e-14);
+            assert_relative_eq!(al, m.acceleration(t), epsilon = 1e-12);
+        }
+    }
+
+    /// Crossing times hit the target angles, in order, for monotonic and oscillating motion.
+    #[test]
+    fn crossing_times_hit_targets() {
+        for &(speed, amp) in &[(104.7, 1000.0), (0.0, 1000.0), (3.0, 1000.0), (10.0, 0.0)] {
+            let m = PrescribedMotion::new(speed, amp, 30.0, 0.01).unwrap();
+            let (phase, period) = (0.02, 0.0125);
+            let mut out = Vec::new();
+            m.crossing_times(phase, period, 0.0, 0.2, &mut out);
+            assert!(out.windows(2).all(|w| w[0] < w[1]), "sorted: {out:?}");
+            for &t in &out {
+                let r = ((m.angle(t) - phase) / period).round();
+                let target = phase + r * period;
+                assert!((m.angle(t) - target).abs() < 1e-12, "t = {t}");
+            }
+            // Count by sampling sign changes of the periodic distance.
+            let n = 200_000;
+            let mut count = 0;
+            let g = |t: f64| (PI * (m.angle(t) - phase) / period).sin();
+            let mut prev = g(0.0);
+            for i in 1..=n {
+                let cur = g(0.2 * i as f64 / n as f64);
+                if (prev < 0.0) != (cur < 0.0) {
+                    count += 1;
+                }
+                prev = cur;
+            }
+            assert_eq!(out.len(), count, "speed {speed}, amp {amp}");
+        }
+    }
+}

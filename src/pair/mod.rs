@@ -1,0 +1,14 @@
+//! The gear pair: the physics layers composed into the 6-DOF model of MODEL.md sections
+//! 3-7, its simulation and its output.
+
+mod builder;
+mod drive;
+mod model;
+mod response;
+mod simulate;
+
+pub use builder::{GearPairBuilder, StiffnessChoice};
+pub use drive::{PinionDrive, PrescribedMotion, TorqueFn};
+pub use model::{Coordinates, Energy, GearPair, MeshForce, coord};
+pub use response::{CSV_HEADER, ContactState, Impact, Response, Sample};
+pub use simulate::{ResponseObserver, RunSummary, Simulation};

@@ -1,0 +1,368 @@
+//! Running a pair: the simulation settings, the sampling observer and the entry points.
+
+use crate::ode::{Direction, Event, EventAction, Method, Observer, OdeSystem, Solver, Stats, Step};
+use crate::{ContactState, Error, Flank, GearPair, Impact, PinionDrive, Response, Result, Sample};
+
+/// Settings of one simulation run.
+///
+/// Defaults: start at `t = 0`, Dormand-Prince 5(4) ([`Method::Dopri5`], the method of
+/// MATLAB's `ode45` that the paper used), `rtol = 1e-6`, `atol = 1e-12` on every state
+/// component, output sampled at 20 kHz, contact events located, at most 10 million steps,
+/// the pair's default initial state ([`GearPair::initial_state`]).
+///
+/// # Examples
+/// ```
+/// use geardyn::{GearPair, Simulation};
+/// let response = GearPair::table1().simulate(&Simulation::new(0.01).sample_rate(10e3))?;
+/// assert_eq!(response.len(), 101);
+/// # Ok::<(), geardyn::Error>(())
+/// ```
+#[must_use]
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    t_start: f64,
+    t_end: f64,
+    method: Method,
+    rtol: f64,
+    atol: f64,
+    sample_rate: f64,
+    max_step: Option<f64>,
+    max_steps: usize,
+    contact_events: bool,
+    initial_state: Option<Vec<f64>>,
+}
+
+impl Simulation {
+    /// A run from `t = 0` to `t_end` [s] with the defaults above.
+    pub fn new(t_end: f64) -> Self {
+        Self {
+            t_start: 0.0,
+            t_end,
+            method: Method::Dopri5,
+            rtol: 1e-6,
+            atol: 1e-12,
+            sample_rate: 20e3,
+            max_step: None,
+            max_steps: 10_000_000,
+            contact_events: true,
+            initial_state: None,
+        }
+    }
+    /// Start time [s].
+    pub fn t_start(mut self, t: f64) -> Self {
+        self.t_start = t;
+        self
+    }
+    /// End time [s].
+    pub fn t_end(mut self, t: f64) -> Self {
+        self.t_end = t;
+        self
+    }
+    /// The integrator.
+    pub fn method(mut self, method: Method) -> Self {
+        self.method = method;
+        self
+    }
+    /// Relative tolerance.
+    pub fn rtol(mut self, rtol: f64) -> Self {
+        self.rtol = rtol;
+        self
+    }
+    /// Absolute tolerance, on every state component (metres and metres per second).
+    pub fn atol(mut self, atol: f64) -> Self {
+        self.atol = atol;
+        self
+    }
+    /// Output sample rate [Hz].
+    pub fn sample_rate(mut self, hz: f64) -> Self {
+        self.sample_rate = hz;
+        self
+    }
+    /// Largest step the integrator may take [s].
+    pub fn max_step(mut self, h: f64) -> Self {
+        self.max_step = Some(h);
+        self
+    }
+    /// Step budget.
+    pub fn max_steps(mut self, n: usize) -> Self {
+        self.max_steps = n;
+        self
+    }
+    /// Whether to locate the contact-zone boundaries as events (default `true`). Without
+    /// them the run is slightly cheaper but records no impacts.
+    pub fn contact_events(mut self, on: bool) -> Self {
+        self.contact_events = on;
+        self
+    }
+    /// Initial state (layout in [`GearPair`]'s docs).
+    pub fn initial_state(mut self, y0: Vec<f64>) -> Self {
+        self.initial_state = Some(y0);
+        self
+    }
+
+    /// Start time [s].
+    pub fn start(&self) -> f64 {
+        self.t_start
+    }
+    /// End time [s].
+    pub fn end(&self) -> f64 {
+        self.t_end
+    }
+    /// Output sample rate [Hz].
+    pub fn rate(&self) -> f64 {
+        self.sample_rate
+    }
+
+    pub(crate) fn validate(&self, pair: &GearPair) -> Result<()> {
+        if !self.t_start.is_finite() {
+            return Err(Error::invalid("t_start", self.t_start, "must be finite"));
+        }
+        if !(self.t_end > self.t_start) || !self.t_end.is_finite() {
+            return Err(Error::invalid(
+                "t_end",
+                self.t_end,
+                format!("must be finite and greater than t_start = {}", self.t_start),
+            ));
+        }
+        if !(self.sample_rate > 0.0) || !self.sample_rate.is_finite() {
+            return Err(Error::invalid(
+                "sample_rate",
+                self.sample_rate,
+                "must be finite and positive",
+            ));
+        }
+        if let Some(y0) = &self.initial_state {
+            if y0.len() != pair.dim() {
+                return Err(Error::invalid(
+                    "initial_state",
+                    y0.len() as f64,
+                    format!("length must be the state dimension {}", pair.dim()),
+                ));
+            }
+            if let Some(bad) = y0.iter().find(|v| !v.is_finite()) {
+                return Err(Error::invalid("initial_state", *bad, "must be finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Receives a run's output as it is produced, for runs too long to keep in memory.
+pub trait ResponseObserver {
+    /// Called for every output sample, in time order.
+    fn on_sample(&mut self, sample: &Sample);
+    /// Called at every contact onset, in time order. Does nothing by default.
+    fn on_impact(&mut self, _impact: &Impact) {}
+}
+
+impl<F: FnMut(&Sample)> ResponseObserver for F {
+    fn on_sample(&mut self, sample: &Sample) {
+        self(sample)
+    }
+}
+
+impl ResponseObserver for Response {
+    fn on_sample(&mut self, sample: &Sample) {
+        self.push(sample);
+    }
+    fn on_impact(&mut self, impact: &Impact) {
+        self.impacts.push(*impact);
+    }
+}
+
+/// What a streamed run returns besides its samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// Integrator statistics.
+    pub stats: Stats,
+    /// Number of samples delivered.
+    pub samples: usize,
+    /// State at the end time.
+    pub final_state: Vec<f64>,
+}
+
+/// The pair without its contact events (stop times kept).
+struct WithoutEvents<'a>(&'a GearPair);
+
+impl OdeSystem<f64> for WithoutEvents<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        self.0.rhs(t, y, dydt)
+    }
+    fn stop_times(&self, t0: f64, t_end: f64, out: &mut Vec<f64>) {
+        self.0.stop_times(t0, t_end, out)
+    }
+}
+
+/// Samples the dense output on the uniform grid and turns contact events into impacts.
+struct Recorder<'a, O: ResponseObserver + ?Sized> {
+    pair: &'a GearPair,
+    out: &'a mut O,
+    t_start: f64,
+    dt: f64,
+    next: usize,
+    last: usize,
+    buf: Vec<f64>,
+}
+
+impl<O: ResponseObserver + ?Sized> Recorder<'_, O> {
+    fn time(&self, k: usize) -> f64 {
+        self.t_start + k as f64 * self.dt
+    }
+}
+
+impl<O: ResponseObserver + ?Sized> Observer<f64> for Recorder<'_, O> {
+    fn on_step(&mut self, step: &Step<'_, f64>) -> crate::ode::Control {
+        while self.next <= self.last && self.time(self.next) <= step.t() {
+            let t = self.time(self.next);
+            step.dense(t, &mut self.buf);
+            let s = self.pair.sample(t, &self.buf);
+            self.out.on_sample(&s);
+            self.next += 1;
+        }
+        crate::ode::Control::Continue
+    }
+
+    fn on_event(&mut self, event: &Event<f64>, y: &mut [f64]) -> EventAction {
+        if let Some((f, 0)) = self.pair.contact_event(event.index)
+            && event.direction == Direction::Rising
+        {
+            let flank = [Flank::Drive, Flank::Coast][f];
+            let velocity = self.pair.gap_rates(y)[f];
+            self.out.on_impact(&Impact {
+                t: event.t,
+                flank,
+                velocity,
+            });
+        }
+        EventAction::Continue
+    }
+}
+
+impl GearPair {
+    /// Everything recorded at one instant, from the state `y` at time `t`.
+    pub fn sample(&self, t: f64, y: &[f64]) -> Sample {
+        let c = self.coordinates(t, y);
+        let mesh = self.mesh_state(t, y);
+        let total = self.generalized_force(t, &c);
+        let bearing = |x: usize, yy: usize| {
+            let fx =
+                self.bearing_stiffness[x - 2] * c.q[x] + self.bearing_damping[x - 2] * c.qdot[x];
+            let fy = self.bearing_stiffness[yy - 2] * c.q[yy]
+                + self.bearing_damping[yy - 2] * c.qdot[yy];
+            fx.hypot(fy)
+        };
+        let [dte, gap_coast] = self.gaps(y);
+        let dte_rate = self.gap_rates(y)[0];
+        let drive_torque = match &self.drive {
+            PinionDrive::Prescribed(m) => self.inertia[0] * m.acceleration(t) - mesh.generalized[0],
+            PinionDrive::Torque(tp) => tp(t),
+        };
+        let contact = ContactState::from_flags(
+            self.contact.in_contact(Flank::Drive, dte),
+            self.contact.in_contact(Flank::Coast, gap_coast),
+        );
+        Sample {
+            t,
+            dte,
+            dte_rate,
+            gap_coast,
+            theta_p: c.q[0],
+            omega_p: c.qdot[0],
+            theta_g: c.q[1],
+            omega_g: c.qdot[1],
+            x_p: c.q[2],
+            x_g: c.q[3],
+            y_p: c.q[4],
+            y_g: c.q[5],
+            force_drive: mesh.normal[0],
+            force_coast: mesh.normal[1],
+            k_drive: mesh.stiffness[0],
+            k_coast: mesh.stiffness[1],
+            contact,
+            drive_torque,
+            alpha_g: total[1] / self.inertia[1],
+            bearing_force_pinion: bearing(2, 4),
+            bearing_force_gear: bearing(3, 5),
+        }
+    }
+
+    /// Simulates the pair and returns the sampled response, its impacts and statistics.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for invalid settings, [`Error::Integration`] if the
+    /// integrator fails (the error says when and why).
+    ///
+    /// # Examples
+    /// ```
+    /// use geardyn::{Flank, GearPair, Simulation};
+    /// let r = GearPair::table1().simulate(&Simulation::new(0.05))?;
+    /// // A = 1000 rad/s^2 is far above the rattle threshold: the teeth hit both flanks.
+    /// assert!(r.impacts_on(Flank::Drive).count() > 0);
+    /// assert!(r.impacts_on(Flank::Coast).count() > 0);
+    /// # Ok::<(), geardyn::Error>(())
+    /// ```
+    pub fn simulate(&self, sim: &Simulation) -> Result<Response> {
+        let mut response = Response {
+            sample_rate: sim.sample_rate,
+            ..Response::default()
+        };
+        let summary = self.simulate_with(sim, &mut response)?;
+        response.stats = summary.stats;
+        Ok(response)
+    }
+
+    /// Simulates the pair and streams samples and impacts to `observer` instead of
+    /// keeping them.
+    ///
+    /// # Errors
+    /// As [`GearPair::simulate`].
+    pub fn simulate_with<O: ResponseObserver + ?Sized>(
+        &self,
+        sim: &Simulation,
+        observer: &mut O,
+    ) -> Result<RunSummary> {
+        sim.validate(self)?;
+        let y0 = sim
+            .initial_state
+            .clone()
+            .unwrap_or_else(|| self.initial_state());
+        let dt = 1.0 / sim.sample_rate;
+        let last = ((sim.t_end - sim.t_start) / dt * (1.0 + 1e-12)).floor() as usize;
+        observer.on_sample(&self.sample(sim.t_start, &y0));
+        let mut recorder = Recorder {
+            pair: self,
+            out: observer,
+            t_start: sim.t_start,
+            dt,
+            next: 1,
+            last,
+            buf: vec![0.0; y0.len()],
+        };
+        let mut solver = Solver::new(sim.method)
+            .rtol(sim.rtol)
+            .atol(sim.atol)
+            .max_steps(sim.max_steps);
+        if let Some(h) = sim.max_step {
+            solver = solver.max_step(h);
+        }
+        let solution = if sim.contact_events {
+            solver.solve(self, sim.t_start, &y0, sim.t_end, &mut recorder)?
+        } else {
+            solver.solve(
+                &WithoutEvents(self),
+                sim.t_start,
+                &y0,
+                sim.t_end,
+                &mut recorder,
+            )?
+        };
+        Ok(RunSummary {
+            stats: solution.stats,
+            samples: recorder.next,
+            final_state: solution.y,
+        })
+    }
+}

@@ -1,0 +1,184 @@
+//! The builder, the simulation settings and the scenario loader reject bad input with
+//! typed errors that name the offending value.
+
+use geardyn::{Error, GearPair, PrescribedMotion, Simulation};
+
+fn rejects(result: Result<GearPair, Error>, expected: &str) {
+    match result {
+        Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, expected),
+        other => panic!("expected InvalidParameter {{ name: {expected} }}, got {other:?}"),
+    }
+}
+
+#[test]
+fn builder_rejects_each_bad_field() {
+    let b = GearPair::builder;
+    rejects(b().inertia(0.0, 1.0).build(), "pinion_inertia");
+    rejects(b().inertia(1.0, f64::NAN).build(), "gear_inertia");
+    rejects(b().masses(-1.0, 1.0).build(), "pinion_mass");
+    rejects(b().masses(1.0, f64::INFINITY).build(), "gear_mass");
+    rejects(
+        b().bearing_stiffness(0.0).build(),
+        "bearing_stiffness.pinion_x",
+    );
+    rejects(
+        b().bearing_stiffness_each([1e7, 1e7, 1e7, -1.0]).build(),
+        "bearing_stiffness.gear_y",
+    );
+    rejects(
+        b().bearing_damping(-1.0).build(),
+        "bearing_damping.pinion_x",
+    );
+    rejects(
+        b().bearing_damping_each([0.0, f64::NAN, 0.0, 0.0]).build(),
+        "bearing_damping.gear_x",
+    );
+    rejects(b().shaft_damping(-0.1).build(), "shaft_damping");
+    rejects(b().drag_torque(f64::NAN).build(), "drag_torque");
+    assert!(b().time_varying_stiffness(0.0, 6.2e8).build().is_err());
+    assert!(
+        b().time_varying_stiffness(10.3e8, f64::NAN)
+            .build()
+            .is_err()
+    );
+    assert!(b().mean_stiffness(-1.0, 6.2e8).build().is_err());
+    assert!(b().constant_stiffness(0.0).build().is_err());
+}
+
+#[test]
+fn prescribed_motion_rejects_bad_values() {
+    for (args, name) in [
+        ((f64::NAN, 1.0, 30.0, 0.0), "mean_speed"),
+        ((0.0, -1.0, 30.0, 0.0), "accel_amplitude"),
+        ((0.0, 1.0, 0.0, 0.0), "excitation_frequency"),
+        ((0.0, 1.0, f64::INFINITY, 0.0), "excitation_frequency"),
+        ((0.0, 1.0, 30.0, f64::NAN), "initial_angle"),
+    ] {
+        match PrescribedMotion::new(args.0, args.1, args.2, args.3) {
+            Err(Error::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn simulation_rejects_bad_settings() {
+    let pair = GearPair::table1();
+    let bad = [
+        (Simulation::new(0.0), "t_end"),
+        (Simulation::new(f64::NAN), "t_end"),
+        (Simulation::new(0.1).t_start(f64::NAN), "t_start"),
+        (Simulation::new(0.1).sample_rate(0.0), "sample_rate"),
+        (
+            Simulation::new(0.1).initial_state(vec![0.0; 3]),
+            "initial_state",
+        ),
+        (
+            Simulation::new(0.1).initial_state(vec![f64::NAN; 10]),
+            "initial_state",
+        ),
+    ];
+    for (sim, name) in bad {
+        match pair.simulate(&sim) {
+            Err(Error::InvalidParameter { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    // Bad tolerances are the integrator's to reject.
+    assert!(matches!(
+        pair.simulate(&Simulation::new(0.1).rtol(-1.0)),
+        Err(Error::Integration(_))
+    ));
+    assert!(matches!(
+        pair.simulate(&Simulation::new(0.1).max_steps(10)),
+        Err(Error::Integration(
+            geardyn::IntegrationError::TooManySteps { .. }
+        ))
+    ));
+}
+
+#[cfg(feature = "serde")]
+mod scenario {
+    use geardyn::{Error, Scenario};
+
+    fn paper_text() -> String {
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/examples/scenarios/paper.toml"
+        ))
+        .unwrap()
+    }
+
+    fn key_of(text: &str) -> String {
+        match Scenario::from_toml(text) {
+            Err(Error::Scenario { key, .. }) => key,
+            other => panic!("expected a scenario error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_bundled_file_is_the_paper_case() {
+        let s = Scenario::from_toml(&paper_text()).unwrap();
+        assert_eq!(s, Scenario::paper());
+        assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s);
+    }
+
+    #[test]
+    fn unknown_and_missing_keys_are_named() {
+        let text = paper_text();
+        let unknown = text.replace("damping = 67.0", "damping = 67.0\nviscosity = 1.0");
+        assert_eq!(key_of(&unknown), "mesh.viscosity");
+        let missing = text.replace("k_single = 6.2e8", "");
+        assert_eq!(key_of(&missing), "mesh.k_single");
+        let no_section = text.replace("[gear_load]", "[gear_loads]");
+        assert!(key_of(&no_section).contains("gear_load"));
+    }
+
+    #[test]
+    fn out_of_range_values_are_named() {
+        let text = paper_text();
+        for (from, to, key) in [
+            ("backlash = 40e-6", "backlash = -40e-6", "mesh.backlash"),
+            ("smoothing = 1e-6", "smoothing = 1e-3", "mesh.smoothing"),
+            ("module = 2e-3", "module = 0.0", "gears.module"),
+            ("teeth = [19, 48]", "teeth = [3, 48]", "gears.teeth"),
+            ("mass = [0.96, 2.88]", "mass = [0.96, 0.0]", "inertia.mass"),
+            (
+                "stiffness = 6.56e7",
+                "stiffness = [1e7, 1e7, -1.0, 1e7]",
+                "bearings.stiffness.pinion_y",
+            ),
+            ("k_double = 10.3e8", "k_double = 0.0", "mesh.k_double"),
+            (
+                "excitation_hz = 30.0",
+                "excitation_hz = -30.0",
+                "drive.excitation_hz",
+            ),
+            ("rtol = 1e-6", "rtol = 0.0", "run.rtol"),
+            ("t_end = 0.2", "t_end = -1.0", "run.t_end"),
+            (
+                "coefficient = 0.0",
+                "coefficient = -0.1",
+                "friction.coefficient",
+            ),
+            (
+                "exponent = 1.3333333333333333",
+                "exponent = 0.5",
+                "mesh.exponent",
+            ),
+        ] {
+            assert!(text.contains(from), "{from}");
+            assert_eq!(key_of(&text.replacen(from, to, 1)), key, "{to}");
+        }
+        let negative_teeth = text.replace("teeth = [19, 48]", "teeth = [-19, 48]");
+        assert!(key_of(&negative_teeth).starts_with("gears"));
+    }
+
+    #[test]
+    fn a_missing_file_is_an_io_error() {
+        assert!(matches!(
+            Scenario::from_file("no/such/file.toml"),
+            Err(Error::Io { .. })
+        ));
+    }
+}
