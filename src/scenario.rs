@@ -102,11 +102,11 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Gears {
-    /// Module [m].
+    /// Module \[m\].
     pub module: f64,
     /// Teeth `[pinion, gear]`.
     pub teeth: [u32; 2],
-    /// Pressure angle [deg].
+    /// Pressure angle \[deg\].
     pub pressure_angle_deg: f64,
     /// Addendum coefficient.
     pub addendum_coefficient: f64,
@@ -116,9 +116,9 @@ pub struct Gears {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Inertia {
-    /// Moments of inertia `[pinion, gear]` [kg m^2].
+    /// Moments of inertia `[pinion, gear]` \[kg m^2\].
     pub moment: [f64; 2],
-    /// Masses `[pinion, gear]` [kg].
+    /// Masses `[pinion, gear]` \[kg\].
     pub mass: [f64; 2],
 }
 
@@ -146,9 +146,9 @@ impl PerDirection {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Bearings {
-    /// Stiffness [N/m].
+    /// Stiffness \[N/m\].
     pub stiffness: PerDirection,
-    /// Damping [N s/m].
+    /// Damping \[N s/m\].
     pub damping: PerDirection,
 }
 
@@ -168,15 +168,15 @@ pub enum StiffnessModelName {
 pub struct Mesh {
     /// Stiffness model.
     pub stiffness_model: StiffnessModelName,
-    /// Double-tooth stiffness [N/m].
+    /// Double-tooth stiffness \[N/m\].
     pub k_double: f64,
-    /// Single-tooth stiffness [N/m].
+    /// Single-tooth stiffness \[N/m\].
     pub k_single: f64,
-    /// Mesh damping `C_m` [N s/m].
+    /// Mesh damping `C_m` \[N s/m\].
     pub damping: f64,
-    /// Full backlash [m] (`eta` is half of it).
+    /// Full backlash \[m\] (`eta` is half of it).
     pub backlash: f64,
-    /// Smoothing zone `eps` [m].
+    /// Smoothing zone `eps` \[m\].
     pub smoothing: f64,
     /// Contact exponent `Delta`.
     pub exponent: f64,
@@ -198,7 +198,7 @@ pub enum LoadSharingName {
 pub struct Friction {
     /// Coulomb coefficient `mu`.
     pub coefficient: f64,
-    /// Regularization velocity of the sliding sign [m/s].
+    /// Regularization velocity of the sliding sign \[m/s\].
     pub regularization: f64,
     /// Load sharing.
     pub load_sharing: LoadSharingName,
@@ -208,13 +208,13 @@ pub struct Friction {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Drive {
-    /// Mean pinion speed [rpm].
+    /// Mean pinion speed \[rpm\].
     pub mean_speed_rpm: f64,
-    /// Acceleration amplitude `A` [rad/s^2].
+    /// Acceleration amplitude `A` \[rad/s^2\].
     pub accel_amplitude: f64,
-    /// Excitation frequency `f_e` [Hz].
+    /// Excitation frequency `f_e` \[Hz\].
     pub excitation_hz: f64,
-    /// Pinion angle at `t = 0` [rad] (optional, 0).
+    /// Pinion angle at `t = 0` \[rad\] (optional, 0).
     #[serde(default)]
     pub theta_p0: f64,
 }
@@ -223,9 +223,9 @@ pub struct Drive {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GearLoad {
-    /// Gear-shaft damping `C_s` [N m s/rad].
+    /// Gear-shaft damping `C_s` \[N m s/rad\].
     pub shaft_damping: f64,
-    /// Constant drag torque `T_s` [N m].
+    /// Constant drag torque `T_s` \[N m\].
     pub drag_torque: f64,
 }
 
@@ -245,9 +245,9 @@ pub enum IntegratorName {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Run {
-    /// End time [s].
+    /// End time \[s\].
     pub t_end: f64,
-    /// Output sample rate [Hz].
+    /// Output sample rate \[Hz\].
     pub sample_hz: f64,
     /// Relative tolerance.
     pub rtol: f64,
@@ -256,7 +256,7 @@ pub struct Run {
     pub atol: Option<f64>,
     /// Integrator.
     pub integrator: IntegratorName,
-    /// Fixed step of `rk4` [s] (optional, 1e-6).
+    /// Fixed step of `rk4` \[s\] (optional, 1e-6).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rk4_step: Option<f64>,
 }

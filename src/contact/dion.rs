@@ -54,6 +54,43 @@ pub struct DionContact {
     pi_over_eps: f64,
     /// `[0, eps]`.
     boundaries: [f64; 2],
+    /// How `u^Delta` is evaluated (a cheaper form for the usual exponents).
+    power: Power,
+}
+
+/// `u^Delta` for the exponents in common use, without `powf` where a root does the job:
+/// it is the costliest operation of the force on the integrator's hot path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Power {
+    One,
+    FourThirds,
+    ThreeHalves,
+    General(f64),
+}
+
+impl Power {
+    fn of(exponent: f64) -> Self {
+        let near = |x: f64| (exponent - x).abs() <= 4.0 * f64::EPSILON * x;
+        if exponent == 1.0 {
+            Power::One
+        } else if near(4.0 / 3.0) {
+            Power::FourThirds
+        } else if near(1.5) {
+            Power::ThreeHalves
+        } else {
+            Power::General(exponent)
+        }
+    }
+
+    #[inline]
+    fn eval(self, u: f64) -> f64 {
+        match self {
+            Power::One => u,
+            Power::FourThirds => u * u.cbrt(),
+            Power::ThreeHalves => u * u.sqrt(),
+            Power::General(e) => u.powf(e),
+        }
+    }
 }
 
 impl DionContact {
@@ -105,6 +142,7 @@ impl DionContact {
             factor: (2.0 * eta).powf(1.0 - exponent),
             pi_over_eps: PI / smoothing,
             boundaries: [0.0, smoothing],
+            power: Power::of(exponent),
         })
     }
 
@@ -196,7 +234,7 @@ impl ContactLaw for DionContact {
             return 0.0;
         }
         let sign = flank.sign();
-        let elastic = sign * stiffness * self.factor * u.powf(self.exponent);
+        let elastic = sign * stiffness * self.factor * self.power.eval(u);
         let damping = self.damping * gap_rate;
         self.weight(u) * self.tension.combine(sign, elastic, damping)
     }
@@ -207,7 +245,7 @@ impl ContactLaw for DionContact {
         if !(u > 0.0) {
             return 0.0;
         }
-        flank.sign() * self.weight(u) * stiffness * self.factor * u.powf(self.exponent)
+        flank.sign() * self.weight(u) * stiffness * self.factor * self.power.eval(u)
     }
 
     /// `K (2 eta)^(1 - Delta) integral_0^u w(v) v^Delta dv`: a convergent series inside the

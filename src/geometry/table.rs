@@ -7,12 +7,25 @@ use crate::{Error, Result};
 /// period.
 const COVER_TOL: f64 = 1e-9;
 
-/// Reduces `angle` into `[0, period)`; `rem_euclid` may round up to `period` itself for tiny
-/// negative inputs, which is mapped to 0.
+/// Reduces `angle` into `[0, period)`.
+///
+/// `angle - period * floor(angle / period)` rather than `rem_euclid`: it runs on the
+/// integrator's hot path, where the division and `floor` are several times cheaper than
+/// `fmod`, and for the angles of a simulation (a few thousand periods at most) it differs
+/// from the exact remainder by an ulp of `angle`. Results that round to `period` or below
+/// 0 are folded back into the interval.
 #[inline]
 pub(crate) fn cycle_phase(angle: f64, period: f64) -> f64 {
-    let r = angle.rem_euclid(period);
-    if r >= period { 0.0 } else { r }
+    let r = angle - period * (angle / period).floor();
+    if r >= period {
+        r - period
+    } else if r < 0.0 {
+        // Only for |r| within an ulp of 0 or of `period`.
+        let s = r + period;
+        if s >= period { 0.0 } else { s }
+    } else {
+        r
+    }
 }
 
 /// Samples of a periodic curve over one period `[0, period]`, interpolated linearly.
@@ -137,9 +150,24 @@ mod tests {
     #[test]
     fn cycle_phase_stays_below_the_period() {
         let p = 0.3;
-        for a in [-1e-300, -1e-18, 0.0, p, 10.0 * p, -p] {
+        for a in [
+            -1e-300,
+            -1e-18,
+            0.0,
+            p,
+            10.0 * p,
+            -p,
+            1e3 * p + 1e-13,
+            -7.0 * p - 1e-15,
+        ] {
             let r = cycle_phase(a, p);
             assert!((0.0..p).contains(&r), "{a} -> {r}");
+            let exact = a.rem_euclid(p);
+            let d = (r - exact).abs().min(p - (r - exact).abs());
+            assert!(
+                d <= 4.0 * f64::EPSILON * a.abs().max(p),
+                "{a}: {r} vs {exact}"
+            );
         }
     }
 

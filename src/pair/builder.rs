@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use super::kinds::{Contact, Stiffness};
 use super::model::GearPair;
 use crate::{
     ConstantStiffness, ContactLaw, CoulombFriction, DionContact, Error, Flank, GearGeometry,
@@ -14,21 +15,21 @@ use crate::{
 #[non_exhaustive]
 pub enum StiffnessChoice {
     /// The rectangular time-varying, asymmetric model with double- and single-tooth
-    /// stiffness [N/m] (MODEL.md section 2).
+    /// stiffness \[N/m\] (MODEL.md section 2).
     TimeVarying {
-        /// Stiffness in double-tooth contact `K_d` [N/m].
+        /// Stiffness in double-tooth contact `K_d` \[N/m\].
         k_double: f64,
-        /// Stiffness in single-tooth contact `K_s` [N/m].
+        /// Stiffness in single-tooth contact `K_s` \[N/m\].
         k_single: f64,
     },
     /// The time-invariant mean `K_mean = K_d (sigma - 1) + K_s (2 - sigma)` (paper eq. 16).
     Mean {
-        /// Stiffness in double-tooth contact `K_d` [N/m].
+        /// Stiffness in double-tooth contact `K_d` \[N/m\].
         k_double: f64,
-        /// Stiffness in single-tooth contact `K_s` [N/m].
+        /// Stiffness in single-tooth contact `K_s` \[N/m\].
         k_single: f64,
     },
-    /// A constant stiffness [N/m] on both flanks.
+    /// A constant stiffness \[N/m\] on both flanks.
     Constant(f64),
     /// A user model.
     Custom(Arc<dyn MeshStiffness>),
@@ -43,7 +44,7 @@ pub enum StiffnessChoice {
 pub struct GearPairBuilder {
     geometry: GearGeometry,
     stiffness: StiffnessChoice,
-    contact: Arc<dyn ContactLaw>,
+    contact: Contact,
     friction: CoulombFriction,
     sharing: Arc<dyn LoadSharing>,
     inertia: [f64; 2],
@@ -93,7 +94,7 @@ impl GearPair {
                 k_double: 10.3e8,
                 k_single: 6.2e8,
             },
-            contact: Arc::new(DionContact::paper()),
+            contact: Contact::Dion(DionContact::paper()),
             friction: CoulombFriction::paper(),
             sharing: Arc::new(LinearRamp),
             inertia: [4.3659e-4, 8.3602e-3],
@@ -113,17 +114,17 @@ impl GearPairBuilder {
         self.geometry = geometry;
         self
     }
-    /// The rectangular time-varying, asymmetric stiffness with `K_d`, `K_s` [N/m].
+    /// The rectangular time-varying, asymmetric stiffness with `K_d`, `K_s` \[N/m\].
     pub fn time_varying_stiffness(mut self, k_double: f64, k_single: f64) -> Self {
         self.stiffness = StiffnessChoice::TimeVarying { k_double, k_single };
         self
     }
-    /// The time-invariant mean stiffness `K_mean` of `K_d`, `K_s` [N/m] (paper eq. 16).
+    /// The time-invariant mean stiffness `K_mean` of `K_d`, `K_s` \[N/m\] (paper eq. 16).
     pub fn mean_stiffness(mut self, k_double: f64, k_single: f64) -> Self {
         self.stiffness = StiffnessChoice::Mean { k_double, k_single };
         self
     }
-    /// A constant stiffness [N/m] on both flanks.
+    /// A constant stiffness \[N/m\] on both flanks.
     pub fn constant_stiffness(mut self, stiffness: f64) -> Self {
         self.stiffness = StiffnessChoice::Constant(stiffness);
         self
@@ -141,7 +142,7 @@ impl GearPairBuilder {
     }
     /// The contact force law; it also sets the backlash.
     pub fn contact(mut self, law: impl ContactLaw + 'static) -> Self {
-        self.contact = Arc::new(law);
+        self.contact = Contact::new(law);
         self
     }
     /// Tooth friction.
@@ -154,42 +155,42 @@ impl GearPairBuilder {
         self.sharing = Arc::new(sharing);
         self
     }
-    /// Moments of inertia of pinion and gear [kg m^2].
+    /// Moments of inertia of pinion and gear \[kg m^2\].
     pub fn inertia(mut self, pinion: f64, gear: f64) -> Self {
         self.inertia = [pinion, gear];
         self
     }
-    /// Masses of pinion and gear [kg].
+    /// Masses of pinion and gear \[kg\].
     pub fn masses(mut self, pinion: f64, gear: f64) -> Self {
         self.mass = [pinion, gear];
         self
     }
-    /// The same bearing stiffness [N/m] in all four lateral directions.
+    /// The same bearing stiffness \[N/m\] in all four lateral directions.
     pub fn bearing_stiffness(mut self, stiffness: f64) -> Self {
         self.bearing_stiffness = [stiffness; 4];
         self
     }
-    /// Bearing stiffness [N/m] per direction, `[pinion_x, gear_x, pinion_y, gear_y]`.
+    /// Bearing stiffness \[N/m\] per direction, `[pinion_x, gear_x, pinion_y, gear_y]`.
     pub fn bearing_stiffness_each(mut self, stiffness: [f64; 4]) -> Self {
         self.bearing_stiffness = stiffness;
         self
     }
-    /// The same bearing damping [N s/m] in all four lateral directions.
+    /// The same bearing damping \[N s/m\] in all four lateral directions.
     pub fn bearing_damping(mut self, damping: f64) -> Self {
         self.bearing_damping = [damping; 4];
         self
     }
-    /// Bearing damping [N s/m] per direction, `[pinion_x, gear_x, pinion_y, gear_y]`.
+    /// Bearing damping \[N s/m\] per direction, `[pinion_x, gear_x, pinion_y, gear_y]`.
     pub fn bearing_damping_each(mut self, damping: [f64; 4]) -> Self {
         self.bearing_damping = damping;
         self
     }
-    /// Damping of the gear-shaft interface `C_s` [N m s/rad].
+    /// Damping of the gear-shaft interface `C_s` \[N m s/rad\].
     pub fn shaft_damping(mut self, damping: f64) -> Self {
         self.shaft_damping = damping;
         self
     }
-    /// Constant drag torque `T_s` on the gear [N m], resisting forward rotation.
+    /// Constant drag torque `T_s` on the gear \[N m\], resisting forward rotation.
     pub fn drag_torque(mut self, torque: f64) -> Self {
         self.drag_torque = torque;
         self
@@ -249,17 +250,16 @@ impl GearPairBuilder {
                 "must be finite",
             ));
         }
-        let stiffness: Arc<dyn MeshStiffness> =
-            match self.stiffness {
-                StiffnessChoice::TimeVarying { k_double, k_single } => Arc::new(
-                    RectangularStiffness::new(&self.geometry, k_double, k_single)?,
-                ),
-                StiffnessChoice::Mean { k_double, k_single } => Arc::new(
-                    ConstantStiffness::mean_of(&self.geometry, k_double, k_single)?,
-                ),
-                StiffnessChoice::Constant(k) => Arc::new(ConstantStiffness::new(k)?),
-                StiffnessChoice::Custom(model) => model,
-            };
+        let stiffness = match self.stiffness {
+            StiffnessChoice::TimeVarying { k_double, k_single } => Stiffness::Rectangular(
+                RectangularStiffness::new(&self.geometry, k_double, k_single)?,
+            ),
+            StiffnessChoice::Mean { k_double, k_single } => Stiffness::Constant(
+                ConstantStiffness::mean_of(&self.geometry, k_double, k_single)?,
+            ),
+            StiffnessChoice::Constant(k) => Stiffness::Constant(ConstantStiffness::new(k)?),
+            StiffnessChoice::Custom(model) => Stiffness::Custom(model),
+        };
         let geometry = self.geometry;
         let gradient = [
             geometry.gap_gradient(Flank::Drive),

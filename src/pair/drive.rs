@@ -24,8 +24,8 @@ pub struct PrescribedMotion {
 }
 
 impl PrescribedMotion {
-    /// Motion with mean speed `Omega` [rad/s], acceleration amplitude `A` [rad/s^2],
-    /// excitation frequency `f_e` [Hz] and pinion angle `theta_p0` [rad] at `t = 0`.
+    /// Motion with mean speed `Omega` \[rad/s\], acceleration amplitude `A` \[rad/s^2\],
+    /// excitation frequency `f_e` \[Hz\] and pinion angle `theta_p0` \[rad\] at `t = 0`.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if a value is not finite, if `A` is negative or if
@@ -82,37 +82,37 @@ impl PrescribedMotion {
         Self::new(1000.0 * PI / 30.0, 1000.0, 30.0, 0.0).expect("valid preset")
     }
 
-    /// Mean speed `Omega` [rad/s].
+    /// Mean speed `Omega` \[rad/s\].
     pub fn mean_speed(&self) -> f64 {
         self.mean_speed
     }
-    /// Acceleration amplitude `A` [rad/s^2].
+    /// Acceleration amplitude `A` \[rad/s^2\].
     pub fn accel_amplitude(&self) -> f64 {
         self.amplitude
     }
-    /// Excitation frequency `f_e` [Hz].
+    /// Excitation frequency `f_e` \[Hz\].
     pub fn excitation_frequency(&self) -> f64 {
         self.frequency
     }
-    /// Pinion angle at `t = 0` [rad].
+    /// Pinion angle at `t = 0` \[rad\].
     pub fn initial_angle(&self) -> f64 {
         self.initial_angle
     }
 
-    /// Pinion angle `theta_p(t)` [rad].
+    /// Pinion angle `theta_p(t)` \[rad\].
     #[inline]
     pub fn angle(&self, t: f64) -> f64 {
         let w = self.omega;
         self.initial_angle + self.mean_speed * t - self.amplitude / (w * w) * (w * t).sin()
     }
 
-    /// Pinion speed `thetadot_p(t)` [rad/s].
+    /// Pinion speed `thetadot_p(t)` \[rad/s\].
     #[inline]
     pub fn speed(&self, t: f64) -> f64 {
         self.mean_speed - self.amplitude / self.omega * (self.omega * t).cos()
     }
 
-    /// Pinion acceleration `thetaddot_p(t)` [rad/s^2].
+    /// Pinion acceleration `thetaddot_p(t)` \[rad/s^2\].
     #[inline]
     pub fn acceleration(&self, t: f64) -> f64 {
         self.amplitude * (self.omega * t).sin()
@@ -223,7 +223,7 @@ impl PrescribedMotion {
     }
 }
 
-/// A user-supplied pinion torque `T_p(t)` [N m].
+/// A user-supplied pinion torque `T_p(t)` \[N m\].
 pub type TorqueFn = Arc<dyn Fn(f64) -> f64 + Send + Sync>;
 
 /// How the pinion is driven.
@@ -233,7 +233,7 @@ pub enum PinionDrive {
     /// The pinion follows a prescribed motion; its torsional equation only reports the
     /// torque needed to drive it. The paper's idling case.
     Prescribed(PrescribedMotion),
-    /// A torque `T_p(t)` [N m] is applied to the pinion and its torsional equation is
+    /// A torque `T_p(t)` \[N m\] is applied to the pinion and its torsional equation is
     /// integrated.
     Torque(TorqueFn),
 }

@@ -3,6 +3,7 @@
 
 mod builder;
 mod drive;
+mod kinds;
 mod model;
 mod response;
 mod simulate;

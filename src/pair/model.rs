@@ -4,6 +4,7 @@ use std::f64::consts::PI;
 use std::fmt;
 use std::sync::Arc;
 
+use super::kinds::{Contact, Stiffness};
 use crate::ode::{Direction, OdeSystem};
 use crate::{
     ContactLaw, CoulombFriction, Flank, GearGeometry, LoadSharing, MeshStiffness, PinionDrive,
@@ -11,23 +12,23 @@ use crate::{
 
 /// Index of each generalized coordinate in `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]`.
 pub mod coord {
-    /// Pinion rotation [rad].
+    /// Pinion rotation \[rad\].
     pub const THETA_P: usize = 0;
-    /// Gear rotation [rad], positive in the driven sense.
+    /// Gear rotation \[rad\], positive in the driven sense.
     pub const THETA_G: usize = 1;
-    /// Pinion displacement perpendicular to the drive line of action [m].
+    /// Pinion displacement perpendicular to the drive line of action \[m\].
     pub const X_P: usize = 2;
-    /// Gear displacement perpendicular to the drive line of action [m].
+    /// Gear displacement perpendicular to the drive line of action \[m\].
     pub const X_G: usize = 3;
-    /// Pinion displacement along the drive line of action [m].
+    /// Pinion displacement along the drive line of action \[m\].
     pub const Y_P: usize = 4;
-    /// Gear displacement along the drive line of action [m].
+    /// Gear displacement along the drive line of action \[m\].
     pub const Y_G: usize = 5;
 }
 
 /// Absolute generalized coordinates and velocities of the pair at one instant.
 ///
-/// `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]` ([rad] and [m]); see [`coord`].
+/// `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]` (\[rad\] and \[m\]); see [`coord`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coordinates {
     /// Generalized coordinates `q` [rad, rad, m, m, m, m].
@@ -39,27 +40,27 @@ pub struct Coordinates {
 /// The mesh's contribution at one instant: contact and friction on both flanks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshForce {
-    /// Signed normal force `N_f` of each flank, `[drive, coast]` [N].
+    /// Signed normal force `N_f` of each flank, `[drive, coast]` \[N\].
     pub normal: [f64; 2],
-    /// Each flank's mesh stiffness at this pinion angle, in contact or not [N/m].
+    /// Each flank's mesh stiffness at this pinion angle, in contact or not \[N/m\].
     pub stiffness: [f64; 2],
     /// Generalized force of contact and friction on `q` [N m, N m, N, N, N, N].
     pub generalized: [f64; 6],
 }
 
-/// The pair's mechanical energy split by store [J].
+/// The pair's mechanical energy split by store \[J\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Energy {
-    /// Kinetic energy of the two rotations and the four lateral motions [J].
+    /// Kinetic energy of the two rotations and the four lateral motions \[J\].
     pub kinetic: f64,
-    /// Elastic energy stored in the four bearing springs [J].
+    /// Elastic energy stored in the four bearing springs \[J\].
     pub bearings: f64,
-    /// Elastic energy stored in each flank's contact, `[drive, coast]` [J].
+    /// Elastic energy stored in each flank's contact, `[drive, coast]` \[J\].
     pub contact: [f64; 2],
 }
 
 impl Energy {
-    /// Kinetic plus all potential energy [J].
+    /// Kinetic plus all potential energy \[J\].
     pub fn total(&self) -> f64 {
         self.kinetic + self.bearings + self.contact[0] + self.contact[1]
     }
@@ -70,7 +71,7 @@ impl Energy {
 /// Build one with [`GearPair::builder`] (every default is listed there) or take the paper's
 /// parameters with [`GearPair::table1`]. The pair implements [`OdeSystem`]: its state is
 /// integrated in the relative coordinate `z = R_gb theta_g - R_pb theta_p` (the gear's lag
-/// behind the rigid kinematic position, [m]), never the absolute gear angle, so that the
+/// behind the rigid kinematic position, \[m\]), never the absolute gear angle, so that the
 /// relative tolerance does not swallow the micrometre backlash at high speed.
 ///
 /// # State layout
@@ -95,8 +96,8 @@ impl Energy {
 #[derive(Clone)]
 pub struct GearPair {
     pub(crate) geometry: GearGeometry,
-    pub(crate) stiffness: Arc<dyn MeshStiffness>,
-    pub(crate) contact: Arc<dyn ContactLaw>,
+    pub(crate) stiffness: Stiffness,
+    pub(crate) contact: Contact,
     pub(crate) friction: CoulombFriction,
     pub(crate) sharing: Arc<dyn LoadSharing>,
     pub(crate) inertia: [f64; 2],
@@ -157,11 +158,11 @@ impl GearPair {
     }
     /// The mesh stiffness model.
     pub fn stiffness_model(&self) -> &dyn MeshStiffness {
-        self.stiffness.as_ref()
+        &self.stiffness
     }
     /// The contact force law.
     pub fn contact_law(&self) -> &dyn ContactLaw {
-        self.contact.as_ref()
+        &self.contact
     }
     /// The tooth friction.
     pub fn friction(&self) -> &CoulombFriction {
@@ -171,27 +172,27 @@ impl GearPair {
     pub fn load_sharing(&self) -> &dyn LoadSharing {
         self.sharing.as_ref()
     }
-    /// Moments of inertia `[J_p, J_g]` [kg m^2].
+    /// Moments of inertia `[J_p, J_g]` \[kg m^2\].
     pub fn inertia(&self) -> [f64; 2] {
         self.inertia
     }
-    /// Masses `[m_p, m_g]` [kg].
+    /// Masses `[m_p, m_g]` \[kg\].
     pub fn mass(&self) -> [f64; 2] {
         self.mass
     }
-    /// Bearing stiffnesses `[pinion_x, gear_x, pinion_y, gear_y]` [N/m].
+    /// Bearing stiffnesses `[pinion_x, gear_x, pinion_y, gear_y]` \[N/m\].
     pub fn bearing_stiffness(&self) -> [f64; 4] {
         self.bearing_stiffness
     }
-    /// Bearing damping `[pinion_x, gear_x, pinion_y, gear_y]` [N s/m].
+    /// Bearing damping `[pinion_x, gear_x, pinion_y, gear_y]` \[N s/m\].
     pub fn bearing_damping(&self) -> [f64; 4] {
         self.bearing_damping
     }
-    /// Damping of the gear-shaft interface `C_s` [N m s/rad].
+    /// Damping of the gear-shaft interface `C_s` \[N m s/rad\].
     pub fn shaft_damping(&self) -> f64 {
         self.shaft_damping
     }
-    /// Constant drag torque on the gear `T_s` [N m].
+    /// Constant drag torque on the gear `T_s` \[N m\].
     pub fn drag_torque(&self) -> f64 {
         self.drag_torque
     }
@@ -199,7 +200,7 @@ impl GearPair {
     pub fn drive(&self) -> &PinionDrive {
         &self.drive
     }
-    /// Half the backlash `eta` [m] (from the contact law).
+    /// Half the backlash `eta` \[m\] (from the contact law).
     pub fn half_backlash(&self) -> f64 {
         self.contact.half_backlash()
     }
@@ -212,12 +213,12 @@ impl GearPair {
     }
 
     /// Effective mass along the drive line of action of the torsional mode,
-    /// `1 / (R_pb^2 / J_p + R_gb^2 / J_g)` [kg].
+    /// `1 / (R_pb^2 / J_p + R_gb^2 / J_g)` \[kg\].
     pub fn effective_mass(&self) -> f64 {
         1.0 / (self.rpb * self.rpb / self.inertia[0] + self.rgb * self.rgb / self.inertia[1])
     }
 
-    /// The pinion excitation amplitude `A_crit` [rad/s^2] above which the drive flank
+    /// The pinion excitation amplitude `A_crit` \[rad/s^2\] above which the drive flank
     /// unloads and the gear starts to rattle, in closed form (see
     /// [`analysis::rattle_threshold`](crate::analysis::rattle_threshold)) for this pair's
     /// gear inertia, shaft damping, drag torque, tooth ratio and prescribed mean speed and
@@ -272,7 +273,7 @@ impl GearPair {
 
     /// Both flanks' gaps and gap rates from the state, using the relative coordinate.
     #[inline]
-    fn gaps_from_state(&self, y: &[f64]) -> ([f64; 2], [f64; 2]) {
+    pub(crate) fn gaps_from_state(&self, y: &[f64]) -> ([f64; 2], [f64; 2]) {
         let n = self.positions();
         let mut gap = [0.0; 2];
         let mut rate = [0.0; 2];
@@ -293,7 +294,7 @@ impl GearPair {
     /// Contact and friction of both flanks added into `force`; returns the normal forces
     /// and, if `want_stiffness`, every flank's stiffness (else only engaged flanks').
     #[inline]
-    fn mesh_into(
+    pub(crate) fn mesh_into(
         &self,
         theta_p: f64,
         gap: [f64; 2],
@@ -382,7 +383,7 @@ impl GearPair {
     }
 
     #[inline]
-    fn add_supports(&self, lateral: &[f64; 4], qdot: &[f64; 6], force: &mut [f64; 6]) {
+    pub(crate) fn add_supports(&self, lateral: &[f64; 4], qdot: &[f64; 6], force: &mut [f64; 6]) {
         for j in 0..4 {
             force[2 + j] -=
                 self.bearing_stiffness[j] * lateral[j] + self.bearing_damping[j] * qdot[2 + j];
@@ -430,12 +431,12 @@ impl GearPair {
         vec![0.0; self.dim()]
     }
 
-    /// The signed gaps `[delta_d, delta_c]` [m] of the state; `delta_d` is the DTE.
+    /// The signed gaps `[delta_d, delta_c]` \[m\] of the state; `delta_d` is the DTE.
     pub fn gaps(&self, y: &[f64]) -> [f64; 2] {
         self.gaps_from_state(y).0
     }
 
-    /// The gap rates `[ddelta_d/dt, ddelta_c/dt]` [m/s] of the state.
+    /// The gap rates `[ddelta_d/dt, ddelta_c/dt]` \[m/s\] of the state.
     pub fn gap_rates(&self, y: &[f64]) -> [f64; 2] {
         self.gaps_from_state(y).1
     }
@@ -454,7 +455,7 @@ impl GearPair {
         }
     }
 
-    /// The torque on the pinion [N m]: under prescribed motion the torque needed to drive
+    /// The torque on the pinion \[N m\]: under prescribed motion the torque needed to drive
     /// it, `J_p thetaddot_p - Q_thetap` (mesh contact and friction); under an applied torque
     /// the applied `T_p(t)`.
     pub fn drive_torque(&self, t: f64, y: &[f64]) -> f64 {
@@ -501,7 +502,7 @@ impl GearPair {
         (index < 2 * nb).then(|| (index / nb, index % nb))
     }
 
-    /// The contact-zone boundaries (penetrations [m]) the pair reports as events.
+    /// The contact-zone boundaries (penetrations \[m\]) the pair reports as events.
     pub fn event_boundaries(&self) -> &[f64] {
         &self.boundaries
     }
@@ -514,13 +515,25 @@ impl OdeSystem<f64> for GearPair {
 
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let n = self.positions();
-        let (theta_p, omega_p, alpha_p) = self.pinion(t, y);
-        let omega_g = (y[n] + self.rpb * omega_p) / self.rgb;
-        let qdot = [omega_p, omega_g, y[n + 1], y[n + 2], y[n + 3], y[n + 4]];
-        let (gap, rate) = self.gaps_from_state(y);
+        // One bounds check each; the rest indexes fixed-size arrays.
+        let p: [f64; 5] = y[..5].try_into().expect("state length");
+        let v: [f64; 5] = y[n..n + 5].try_into().expect("state length");
+        let (theta_p, omega_p, alpha_p) = match &self.drive {
+            PinionDrive::Prescribed(m) => m.kinematics(t),
+            PinionDrive::Torque(_) => (y[5], y[11], 0.0),
+        };
+        let omega_g = (v[0] + self.rpb * omega_p) / self.rgb;
+        let qdot = [omega_p, omega_g, v[1], v[2], v[3], v[4]];
+        let mut gap = [0.0; 2];
+        let mut rate = [0.0; 2];
+        for f in 0..2 {
+            let g = &self.gradient[f];
+            gap[f] = -p[0] + g[2] * p[1] + g[3] * p[2] + g[4] * p[3] + g[5] * p[4];
+            rate[f] = -v[0] + g[2] * v[1] + g[3] * v[2] + g[4] * v[3] + g[5] * v[4];
+        }
         let mut force = [0.0; 6];
         self.mesh_into(theta_p, gap, rate, &qdot, false, &mut force);
-        let lateral = [y[1], y[2], y[3], y[4]];
+        let lateral = [p[1], p[2], p[3], p[4]];
         self.add_supports(&lateral, &qdot, &mut force);
 
         let alpha_g = force[1] / self.inertia[1];
@@ -528,14 +541,15 @@ impl OdeSystem<f64> for GearPair {
             PinionDrive::Prescribed(_) => alpha_p,
             PinionDrive::Torque(tp) => (force[0] + tp(t)) / self.inertia[0],
         };
-        dydt[..n].copy_from_slice(&y[n..2 * n]);
-        dydt[n] = self.rgb * alpha_g - self.rpb * alpha_p;
-        dydt[n + 1] = force[2] / self.mass[0];
-        dydt[n + 2] = force[3] / self.mass[1];
-        dydt[n + 3] = force[4] / self.mass[0];
-        dydt[n + 4] = force[5] / self.mass[1];
+        let (dp, dv) = dydt.split_at_mut(n);
+        dp.copy_from_slice(&y[n..2 * n]);
+        dv[0] = self.rgb * alpha_g - self.rpb * alpha_p;
+        dv[1] = force[2] / self.mass[0];
+        dv[2] = force[3] / self.mass[1];
+        dv[3] = force[4] / self.mass[0];
+        dv[4] = force[5] / self.mass[1];
         if n == 6 {
-            dydt[11] = alpha_p;
+            dv[5] = alpha_p;
         }
     }
 

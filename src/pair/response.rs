@@ -53,11 +53,11 @@ impl ContactState {
 /// A tooth impact: the onset of contact on one flank.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Impact {
-    /// Time of contact onset [s], located on the integrator's dense output.
+    /// Time of contact onset \[s\], located on the integrator's dense output.
     pub t: f64,
     /// The flank that closed.
     pub flank: Flank,
-    /// Gap rate `d(delta)/dt` at onset [m/s]: positive on the drive flank, negative on the
+    /// Gap rate `d(delta)/dt` at onset \[m/s\]: positive on the drive flank, negative on the
     /// coast flank.
     pub velocity: f64,
 }
@@ -65,47 +65,47 @@ pub struct Impact {
 /// Everything recorded at one output time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// Dynamic transmission error `delta_d` (paper eq. 13) [m].
+    /// Dynamic transmission error `delta_d` (paper eq. 13) \[m\].
     pub dte: f64,
-    /// Its rate [m/s].
+    /// Its rate \[m/s\].
     pub dte_rate: f64,
-    /// The coast-flank gap `delta_c` [m].
+    /// The coast-flank gap `delta_c` \[m\].
     pub gap_coast: f64,
-    /// Pinion angle [rad].
+    /// Pinion angle \[rad\].
     pub theta_p: f64,
-    /// Pinion speed [rad/s].
+    /// Pinion speed \[rad/s\].
     pub omega_p: f64,
-    /// Gear angle [rad].
+    /// Gear angle \[rad\].
     pub theta_g: f64,
-    /// Gear speed [rad/s].
+    /// Gear speed \[rad/s\].
     pub omega_g: f64,
-    /// Pinion displacement perpendicular to the drive line of action [m].
+    /// Pinion displacement perpendicular to the drive line of action \[m\].
     pub x_p: f64,
-    /// Gear displacement perpendicular to the drive line of action [m].
+    /// Gear displacement perpendicular to the drive line of action \[m\].
     pub x_g: f64,
-    /// Pinion displacement along the drive line of action [m].
+    /// Pinion displacement along the drive line of action \[m\].
     pub y_p: f64,
-    /// Gear displacement along the drive line of action [m].
+    /// Gear displacement along the drive line of action \[m\].
     pub y_g: f64,
-    /// Signed normal force of the drive flank [N].
+    /// Signed normal force of the drive flank \[N\].
     pub force_drive: f64,
-    /// Signed normal force of the coast flank [N].
+    /// Signed normal force of the coast flank \[N\].
     pub force_coast: f64,
-    /// Drive-flank stiffness at this instant, in contact or not [N/m].
+    /// Drive-flank stiffness at this instant, in contact or not \[N/m\].
     pub k_drive: f64,
-    /// Coast-flank stiffness at this instant, in contact or not [N/m].
+    /// Coast-flank stiffness at this instant, in contact or not \[N/m\].
     pub k_coast: f64,
     /// Contact state.
     pub contact: ContactState,
-    /// Pinion drive torque [N m] (see [`GearPair::drive_torque`](crate::GearPair::drive_torque)).
+    /// Pinion drive torque \[N m\] (see [`GearPair::drive_torque`](crate::GearPair::drive_torque)).
     pub drive_torque: f64,
-    /// Gear angular acceleration [rad/s^2].
+    /// Gear angular acceleration \[rad/s^2\].
     pub alpha_g: f64,
-    /// Magnitude of the pinion's bearing force (spring and damper, x and y) [N].
+    /// Magnitude of the pinion's bearing force (spring and damper, x and y) \[N\].
     pub bearing_force_pinion: f64,
-    /// Magnitude of the gear's bearing force [N].
+    /// Magnitude of the gear's bearing force \[N\].
     pub bearing_force_gear: f64,
 }
 
@@ -146,53 +146,53 @@ impl Sample {
 /// A simulated response on a uniform time grid, from the integrator's dense output.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Response {
-    /// Time [s].
+    /// Time \[s\].
     pub t: Vec<f64>,
-    /// Dynamic transmission error `delta_d` [m].
+    /// Dynamic transmission error `delta_d` \[m\].
     pub dte: Vec<f64>,
-    /// DTE rate [m/s].
+    /// DTE rate \[m/s\].
     pub dte_rate: Vec<f64>,
-    /// Coast-flank gap `delta_c` [m].
+    /// Coast-flank gap `delta_c` \[m\].
     pub gap_coast: Vec<f64>,
-    /// Pinion angle [rad].
+    /// Pinion angle \[rad\].
     pub theta_p: Vec<f64>,
-    /// Pinion speed [rad/s].
+    /// Pinion speed \[rad/s\].
     pub omega_p: Vec<f64>,
-    /// Gear angle [rad].
+    /// Gear angle \[rad\].
     pub theta_g: Vec<f64>,
-    /// Gear speed [rad/s].
+    /// Gear speed \[rad/s\].
     pub omega_g: Vec<f64>,
-    /// Pinion x [m].
+    /// Pinion x \[m\].
     pub x_p: Vec<f64>,
-    /// Gear x [m].
+    /// Gear x \[m\].
     pub x_g: Vec<f64>,
-    /// Pinion y [m].
+    /// Pinion y \[m\].
     pub y_p: Vec<f64>,
-    /// Gear y [m].
+    /// Gear y \[m\].
     pub y_g: Vec<f64>,
-    /// Drive-flank normal force [N].
+    /// Drive-flank normal force \[N\].
     pub force_drive: Vec<f64>,
-    /// Coast-flank normal force [N].
+    /// Coast-flank normal force \[N\].
     pub force_coast: Vec<f64>,
-    /// Drive-flank stiffness [N/m].
+    /// Drive-flank stiffness \[N/m\].
     pub k_drive: Vec<f64>,
-    /// Coast-flank stiffness [N/m].
+    /// Coast-flank stiffness \[N/m\].
     pub k_coast: Vec<f64>,
     /// Contact state.
     pub contact: Vec<ContactState>,
-    /// Pinion drive torque [N m].
+    /// Pinion drive torque \[N m\].
     pub drive_torque: Vec<f64>,
-    /// Gear angular acceleration [rad/s^2].
+    /// Gear angular acceleration \[rad/s^2\].
     pub alpha_g: Vec<f64>,
-    /// Pinion bearing force magnitude [N].
+    /// Pinion bearing force magnitude \[N\].
     pub bearing_force_pinion: Vec<f64>,
-    /// Gear bearing force magnitude [N].
+    /// Gear bearing force magnitude \[N\].
     pub bearing_force_gear: Vec<f64>,
     /// Every contact onset, in time order.
     pub impacts: Vec<Impact>,
     /// Integrator statistics.
     pub stats: Stats,
-    /// Sample rate of the grid [Hz].
+    /// Sample rate of the grid \[Hz\].
     pub sample_rate: f64,
 }
 

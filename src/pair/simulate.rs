@@ -1,7 +1,9 @@
 //! Running a pair: the simulation settings, the sampling observer and the entry points.
 
 use crate::ode::{Direction, Event, EventAction, Method, Observer, OdeSystem, Solver, Stats, Step};
-use crate::{ContactState, Error, Flank, GearPair, Impact, PinionDrive, Response, Result, Sample};
+use crate::{
+    ContactLaw, ContactState, Error, Flank, GearPair, Impact, PinionDrive, Response, Result, Sample,
+};
 
 /// Settings of one simulation run.
 ///
@@ -33,7 +35,7 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// A run from `t = 0` to `t_end` [s] with the defaults above.
+    /// A run from `t = 0` to `t_end` \[s\] with the defaults above.
     pub fn new(t_end: f64) -> Self {
         Self {
             t_start: 0.0,
@@ -48,12 +50,12 @@ impl Simulation {
             initial_state: None,
         }
     }
-    /// Start time [s].
+    /// Start time \[s\].
     pub fn t_start(mut self, t: f64) -> Self {
         self.t_start = t;
         self
     }
-    /// End time [s].
+    /// End time \[s\].
     pub fn t_end(mut self, t: f64) -> Self {
         self.t_end = t;
         self
@@ -73,12 +75,12 @@ impl Simulation {
         self.atol = atol;
         self
     }
-    /// Output sample rate [Hz].
+    /// Output sample rate \[Hz\].
     pub fn sample_rate(mut self, hz: f64) -> Self {
         self.sample_rate = hz;
         self
     }
-    /// Largest step the integrator may take [s].
+    /// Largest step the integrator may take \[s\].
     pub fn max_step(mut self, h: f64) -> Self {
         self.max_step = Some(h);
         self
@@ -100,15 +102,15 @@ impl Simulation {
         self
     }
 
-    /// Start time [s].
+    /// Start time \[s\].
     pub fn start(&self) -> f64 {
         self.t_start
     }
-    /// End time [s].
+    /// End time \[s\].
     pub fn end(&self) -> f64 {
         self.t_end
     }
-    /// Output sample rate [Hz].
+    /// Output sample rate \[Hz\].
     pub fn rate(&self) -> f64 {
         self.sample_rate
     }
@@ -214,6 +216,10 @@ impl<O: ResponseObserver + ?Sized> Recorder<'_, O> {
 }
 
 impl<O: ResponseObserver + ?Sized> Observer<f64> for Recorder<'_, O> {
+    fn needs_dense(&self, _t_prev: f64, t: f64) -> bool {
+        self.next <= self.last && self.time(self.next) <= t
+    }
+
     fn on_step(&mut self, step: &Step<'_, f64>) -> crate::ode::Control {
         while self.next <= self.last && self.time(self.next) <= step.t() {
             let t = self.time(self.next);
@@ -245,30 +251,31 @@ impl GearPair {
     /// Everything recorded at one instant, from the state `y` at time `t`.
     pub fn sample(&self, t: f64, y: &[f64]) -> Sample {
         let c = self.coordinates(t, y);
-        let mesh = self.mesh_state(t, y);
-        let total = self.generalized_force(t, &c);
-        let bearing = |x: usize, yy: usize| {
-            let fx =
-                self.bearing_stiffness[x - 2] * c.q[x] + self.bearing_damping[x - 2] * c.qdot[x];
-            let fy = self.bearing_stiffness[yy - 2] * c.q[yy]
-                + self.bearing_damping[yy - 2] * c.qdot[yy];
-            fx.hypot(fy)
-        };
-        let [dte, gap_coast] = self.gaps(y);
-        let dte_rate = self.gap_rates(y)[0];
+        let (gap, rate) = self.gaps_from_state(y);
+        let mut force = [0.0; 6];
+        let (normal, stiffness) = self.mesh_into(c.q[0], gap, rate, &c.qdot, true, &mut force);
+        // Bearings and gear drag do not act on theta_p: force[0] stays the mesh's moment.
+        let lateral = [c.q[2], c.q[3], c.q[4], c.q[5]];
+        self.add_supports(&lateral, &c.qdot, &mut force);
         let drive_torque = match &self.drive {
-            PinionDrive::Prescribed(m) => self.inertia[0] * m.acceleration(t) - mesh.generalized[0],
+            PinionDrive::Prescribed(m) => self.inertia[0] * m.acceleration(t) - force[0],
             PinionDrive::Torque(tp) => tp(t),
         };
+        let bearing = |x: usize, y: usize| {
+            let (kb, cb) = (&self.bearing_stiffness, &self.bearing_damping);
+            let fx = kb[x - 2] * c.q[x] + cb[x - 2] * c.qdot[x];
+            let fy = kb[y - 2] * c.q[y] + cb[y - 2] * c.qdot[y];
+            fx.hypot(fy)
+        };
         let contact = ContactState::from_flags(
-            self.contact.in_contact(Flank::Drive, dte),
-            self.contact.in_contact(Flank::Coast, gap_coast),
+            self.contact.in_contact(Flank::Drive, gap[0]),
+            self.contact.in_contact(Flank::Coast, gap[1]),
         );
         Sample {
             t,
-            dte,
-            dte_rate,
-            gap_coast,
+            dte: gap[0],
+            dte_rate: rate[0],
+            gap_coast: gap[1],
             theta_p: c.q[0],
             omega_p: c.qdot[0],
             theta_g: c.q[1],
@@ -277,13 +284,13 @@ impl GearPair {
             x_g: c.q[3],
             y_p: c.q[4],
             y_g: c.q[5],
-            force_drive: mesh.normal[0],
-            force_coast: mesh.normal[1],
-            k_drive: mesh.stiffness[0],
-            k_coast: mesh.stiffness[1],
+            force_drive: normal[0],
+            force_coast: normal[1],
+            k_drive: stiffness[0],
+            k_coast: stiffness[1],
             contact,
             drive_torque,
-            alpha_g: total[1] / self.inertia[1],
+            alpha_g: force[1] / self.inertia[1],
             bearing_force_pinion: bearing(2, 4),
             bearing_force_gear: bearing(3, 5),
         }
