@@ -8,21 +8,52 @@
 //! the numerical machinery to integrate it accurately: Runge-Kutta integrators with dense
 //! output, stop times at the stiffness jumps and located contact events.
 //!
+//! ## Quick start
+//!
+//! ```
+//! use geardyn::{Flank, GearPair, Simulation};
+//!
+//! // Table 1 of the paper, idling at 1000 rpm with A = 1000 rad/s^2 at 30 Hz.
+//! let pair = GearPair::table1();
+//! let response = pair.simulate(&Simulation::new(0.05))?;
+//! let eta = pair.half_backlash();
+//! assert!(response.dte.iter().any(|&d| d > eta)); // drive-flank contact
+//! assert!(response.dte.iter().any(|&d| d < -eta)); // coast-flank contact
+//! assert!(response.impacts_on(Flank::Coast).count() > 0);
+//! # Ok::<(), geardyn::Error>(())
+//! ```
+//!
 //! ## Layers
 //!
-//! | module | what it holds |
+//! | layer | what it holds |
 //! |---|---|
-//! | geometry | involute spur geometry: radii, contact ratio, `theta_0`, coast phase, contact path |
-//! | stiffness | [`MeshStiffness`]: constant `K_mean`, rectangular time-varying, tabulated curves |
-//! | contact | [`ContactLaw`]: Dion's smoothed backlash law, the piecewise-linear law |
-//! | friction | Coulomb friction and [`LoadSharing`] between the tooth pairs in contact |
-//! | [`ode`] | a generic [`ode::OdeSystem`] trait and integrators, free of gear code |
+//! | geometry | [`GearGeometry`], [`Flank`]: radii, contact ratio, `theta_0`, coast phase, contact path, gap gradients, slip Jacobians |
+//! | stiffness | [`MeshStiffness`]: [`ConstantStiffness`] (`K_mean`), [`RectangularStiffness`] (time-varying, asymmetric), [`TabulatedStiffness`] |
+//! | contact | [`ContactLaw`]: [`DionContact`], [`LinearBacklash`] |
+//! | friction | [`CoulombFriction`] and [`LoadSharing`]: [`Uniform`], [`LinearRamp`], [`TabulatedSharing`] |
+//! | [`ode`] | a generic [`ode::OdeSystem`] trait and integrators (RK4, Dormand-Prince 5(4), DOP853), free of gear code |
+//! | pair | [`GearPair`] and its builder, [`PrescribedMotion`], [`Simulation`], [`Response`] |
+//! | [`analysis`] | spectra, rattle metrics, the closed-form rattle threshold, parameter sweeps |
+//! | `scenario` | `Scenario`: the TOML case format (feature `serde`) |
+//!
+//! A downstream drivetrain model can use the pair's pieces without our integrators:
+//! [`GearPair::mesh_force`], [`GearPair::generalized_force`], [`GearPair::mass_matrix`],
+//! [`GearPair::energy`].
+//!
+//! ## Features
+//!
+//! - `serde`: the `Scenario` TOML format (adds `serde` and `toml`);
+//! - `rayon`: parallel sweeps with [`analysis::Parallelism::Threads`].
 //!
 //! ## Conventions
 //!
 //! SI units throughout (m, kg, s, N, rad); angles are radians unless a name ends in `_deg`.
-//! The drive flank closes when the dynamic transmission error exceeds half the backlash,
-//! the coast flank when it falls below minus half the backlash. See `docs/theory.md`.
+//! `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]` ([`coord`]); `y` runs along the drive line of
+//! action from the pinion to the gear, `theta_g` is positive in the driven sense. The drive
+//! flank closes when the dynamic transmission error `delta_d = R_pb theta_p - R_gb theta_g +
+//! y_p - y_g` exceeds half the backlash, the coast flank when its own gap falls below minus
+//! half the backlash. Normal forces are signed: positive on the drive flank, negative on the
+//! coast flank. See `docs/theory.md`.
 #![warn(missing_docs)]
 // The house idiom `!(x > 0.0)` rejects NaN together with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -52,3 +83,8 @@ pub use pair::*;
 pub mod scenario;
 #[cfg(feature = "serde")]
 pub use scenario::Scenario;
+
+/// The README's code, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
