@@ -239,6 +239,26 @@ impl Run {
             .expect("a valid band")
     }
 
+    /// RMS-summed DTE amplitude over `HIGH_BAND`, leaving out the bins within 4 bins (5 Hz)
+    /// of a harmonic of the excitation frequency [m]: the content a response periodic with
+    /// the excitation (the time-invariant model's) lacks.
+    fn off_harmonic_amplitude(&self) -> f64 {
+        let s = &self.spectrum;
+        let (df, fe) = (s.resolution(), self.case.f_e);
+        let sum_sq: f64 = s
+            .frequencies()
+            .iter()
+            .zip(s.amplitudes())
+            .filter(|(f, _)| **f >= HIGH_BAND.0 && **f <= HIGH_BAND.1)
+            .filter(|(f, _)| {
+                let r = **f % fe;
+                r.min(fe - r) > 4.0 * df
+            })
+            .map(|(_, a)| a * a)
+            .sum();
+        (sum_sq / s.noise_bandwidth()).sqrt()
+    }
+
     fn rms_dte(&self) -> f64 {
         let start = first_index_at(&self.response.t, T_TRANSIENT);
         let d = &self.response.dte[start..];
@@ -570,6 +590,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         HIGH_BAND.0, HIGH_BAND.1
     );
     println!(
+        "Columns: impacts, contact-time fractions and mean impact velocities per flank (D drive, \
+         C coast), side changes, RMS DTE, and the run's wall time on its thread."
+    );
+    println!(
         "{:<22} {:>7} {:>7} {:>7} {:>7} {:>6} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7}",
         "run",
         "imp D",
@@ -582,7 +606,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "A>600",
         "A(f_m)",
         "RMS DTE",
-        "cpu"
+        "time"
     );
     println!(
         "{:<22} {:>7} {:>7} {:>7} {:>7} {:>6} {:>8} {:>8} {:>9} {:>9} {:>9} {:>7}",
@@ -627,13 +651,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ti0.metrics.impacts[0],
         ti0.metrics.impacts[1]
     );
+    for (name, r) in [("30 Hz", tv), ("60 Hz", tv60)] {
+        println!(
+            "  1000 rpm, {name}: backward (coast) contact {:.3} of the time with {} impacts vs \
+             forward (drive) {:.3} with {} (time-varying)",
+            r.metrics.contact_fraction[1],
+            r.metrics.impacts[1],
+            r.metrics.contact_fraction[0],
+            r.metrics.impacts[0]
+        );
+    }
     println!(
-        "  1000 rpm: backward (coast) contact {:.3} of the time with {} impacts vs forward \
-         (drive) {:.3} with {} (time-varying)",
-        tv.metrics.contact_fraction[1],
-        tv.metrics.impacts[1],
-        tv.metrics.contact_fraction[0],
-        tv.metrics.impacts[0]
+        "    (the paper reports fewer backward impacts at 30 Hz too; here both flanks take 3 per \
+         cycle, the backward ones shorter and weaker -- see docs/validation.md)"
     );
     for (name, a, b) in [("30 Hz", tv, ti), ("60 Hz", tv60, ti60)] {
         println!(
@@ -642,6 +672,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             a.high_band() * 1e9,
             b.high_band() * 1e9,
             a.high_band() / b.high_band()
+        );
+        println!(
+            "  1000 rpm, {name}: of that, off the harmonics of f_e: {:.3} nm vs {:.3} nm, ratio {:.0} \
+             (the impacts' harmonics, shared by both models, fill most of the band)",
+            a.off_harmonic_amplitude() * 1e9,
+            b.off_harmonic_amplitude() * 1e9,
+            a.off_harmonic_amplitude() / b.off_harmonic_amplitude()
         );
         let fm = a.mesh_frequency();
         println!(
@@ -664,7 +701,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     for run in [mu006, mu010] {
         println!(
-            "  mu = {:.2} vs 0: RMS DTE {:+.2} %, DTE above 600 Hz {:+.2} %, band 0-600 Hz {:+.2} %",
+            "  mu = {:.2} vs 0: RMS DTE {:+.2} %, DTE above 600 Hz {:+.2} %, band 1-600 Hz {:+.2} %",
             run.case.mu,
             pct(run.rms_dte(), tv.rms_dte()),
             pct(run.high_band(), tv.high_band()),
