@@ -3,21 +3,24 @@
 //! One place decides step sizes (Hairer's controller), lands on stop times, locates events
 //! on the dense output and cuts steps there, counts the work and reports to the observer.
 
+// House style rejects NaN with negated comparisons (`!(x > 0)` is true for NaN).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use super::engine::{Atol, Engine, cst, dense_eval};
 use super::observer::{Control, Event, EventAction, Observer, Sampler, Step};
 use super::system::{Direction, OdeSystem};
-use super::tableau::{DOP853, DOPRI5, RK4, Tableau};
+use super::tableau::{Dop853Scheme, Dopri5Scheme, Rk4Scheme, Scheme};
 use crate::IntegrationError;
 use num_traits::Float;
 
 /// The integration method, chosen at run time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method<T = f64> {
-    /// Classical fourth-order Runge-Kutta with a fixed step [s]; its dense output is the
+    /// Classical fourth-order Runge-Kutta with a fixed step \[s\]; its dense output is the
     /// cubic Hermite interpolant. The step is shortened only to land on stop times, events
     /// and the end of the span.
     Rk4 {
-        /// The step size [s].
+        /// The step size \[s\].
         step: T,
     },
     /// Dormand-Prince 5(4) (MATLAB's `ode45`), a port of Hairer's `DOPRI5`: PI step-size
@@ -26,16 +29,6 @@ pub enum Method<T = f64> {
     /// Dormand-Prince 8(5,3), a port of Hairer's `DOP853`: 12 evaluations per step, 7th-order
     /// dense output at 3 more evaluations on the steps where it is used.
     Dop853,
-}
-
-impl<T> Method<T> {
-    fn tableau(&self) -> &'static Tableau {
-        match self {
-            Method::Rk4 { .. } => &RK4,
-            Method::Dopri5 => &DOPRI5,
-            Method::Dop853 => &DOP853,
-        }
-    }
 }
 
 /// Work counters of one solve.
@@ -76,7 +69,7 @@ pub enum Termination {
 /// Result of a solve: the final state and the work done.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution<T = f64> {
-    /// Time reached [s].
+    /// Time reached \[s\].
     pub t: T,
     /// State at `t`.
     pub y: Vec<T>,
@@ -91,7 +84,7 @@ pub struct Solution<T = f64> {
 /// Solution sampled at requested times by [`Solver::solve_at`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sampled<T = f64> {
-    /// The requested times reached (all of them unless the solve stopped early) [s].
+    /// The requested times reached (all of them unless the solve stopped early) \[s\].
     pub t: Vec<T>,
     /// States at `t`.
     pub y: Vec<Vec<T>>,
@@ -193,9 +186,9 @@ fn right_of<T: Float>(t: T) -> T {
 /// Evaluates the event functions on the dense output of the step `(t, y, h)` at `tau`,
 /// building the dense output first if needed. Returns `g_index(tau)`.
 #[allow(clippy::too_many_arguments)]
-fn g_dense<T: Float, S: OdeSystem<T> + ?Sized>(
+fn g_dense<T: Float, M: Scheme, S: OdeSystem<T> + ?Sized>(
     sys: &S,
-    eng: &mut Engine<T>,
+    eng: &mut Engine<T, M>,
     dense_ready: &mut bool,
     evals: &mut usize,
     t: T,
@@ -306,14 +299,14 @@ impl<T: Float> Solver<T> {
         self
     }
 
-    /// First trial step [s] (adaptive methods); by default Hairer's `HINIT` estimate
+    /// First trial step \[s\] (adaptive methods); by default Hairer's `HINIT` estimate
     /// (one extra evaluation).
     pub fn initial_step(mut self, h: T) -> Self {
         self.initial_step = Some(h);
         self
     }
 
-    /// Largest step [s] (adaptive methods); by default the whole span.
+    /// Largest step \[s\] (adaptive methods); by default the whole span.
     pub fn max_step(mut self, h: T) -> Self {
         self.max_step = Some(h);
         self
@@ -325,7 +318,7 @@ impl<T: Float> Solver<T> {
         self
     }
 
-    /// Known discontinuity times [s], merged with the system's
+    /// Known discontinuity times \[s\], merged with the system's
     /// [`stop_times`](OdeSystem::stop_times).
     pub fn stop_times(mut self, times: Vec<T>) -> Self {
         self.stop_times = times;
@@ -370,14 +363,14 @@ impl<T: Float> Solver<T> {
         if self.max_steps == 0 {
             return Err(invalid("max_steps", 0.0, "must be at least 1"));
         }
-        if let Method::Rk4 { step } = self.method {
-            if !(step > T::zero() && step.is_finite()) {
-                return Err(invalid(
-                    "step",
-                    f64_of(step),
-                    "RK4 step must be positive and finite",
-                ));
-            }
+        if let Method::Rk4 { step } = self.method
+            && !(step > T::zero() && step.is_finite())
+        {
+            return Err(invalid(
+                "step",
+                f64_of(step),
+                "RK4 step must be positive and finite",
+            ));
         }
         if !(self.rtol > T::zero() && self.rtol.is_finite()) {
             return Err(invalid(
@@ -386,19 +379,23 @@ impl<T: Float> Solver<T> {
                 "must be positive and finite",
             ));
         }
-        if let Some(h) = self.initial_step {
-            if !(h > T::zero() && h.is_finite()) {
-                return Err(invalid(
-                    "initial_step",
-                    f64_of(h),
-                    "must be positive and finite",
-                ));
-            }
+        if let Some(h) = self.initial_step
+            && !(h > T::zero() && h.is_finite())
+        {
+            return Err(invalid(
+                "initial_step",
+                f64_of(h),
+                "must be positive and finite",
+            ));
         }
-        if let Some(h) = self.max_step {
-            if !(h > T::zero()) || h.is_nan() {
-                return Err(invalid("max_step", f64_of(h), "must be positive"));
-            }
+        if let Some(h) = self.max_step
+            && !(h > T::zero())
+        {
+            return Err(invalid(
+                "max_step",
+                f64_of(h),
+                "must be positive (infinity means no bound)",
+            ));
         }
         if let Some(bad) = self.stop_times.iter().find(|v| !v.is_finite()) {
             return Err(invalid("stop_times", f64_of(*bad), "must be finite"));
@@ -480,10 +477,33 @@ impl<T: Float> Solver<T> {
     {
         let n = system.dim();
         let atol = self.validate(n, t0, y0, t_end)?;
-        let tab = self.method.tableau();
+        match self.method {
+            Method::Rk4 { .. } => {
+                self.run::<Rk4Scheme, S, O>(system, t0, y0, t_end, observer, atol)
+            }
+            Method::Dopri5 => self.run::<Dopri5Scheme, S, O>(system, t0, y0, t_end, observer, atol),
+            Method::Dop853 => self.run::<Dop853Scheme, S, O>(system, t0, y0, t_end, observer, atol),
+        }
+    }
+
+    /// The loop, specialised for the method `M`.
+    fn run<M: Scheme, S, O>(
+        &self,
+        system: &S,
+        t0: T,
+        y0: &[T],
+        t_end: T,
+        observer: &mut O,
+        atol: Atol<T>,
+    ) -> Result<Solution<T>, IntegrationError>
+    where
+        S: OdeSystem<T> + ?Sized,
+        O: Observer<T> + ?Sized,
+    {
+        let n = y0.len();
         let adaptive = !matches!(self.method, Method::Rk4 { .. });
-        let ctl = tab.control;
-        let mut eng = Engine::new(tab, n, self.rtol, atol);
+        let ctl = M::TAB.control;
+        let mut eng = Engine::<T, M>::new(n, self.rtol, atol);
         let mut stats = Stats::default();
         let mut y = y0.to_vec();
         let mut t = t0;
@@ -563,7 +583,8 @@ impl<T: Float> Solver<T> {
         let beta = cst::<T>(ctl.beta);
         let expo1 = cst::<T>(ctl.expo_base) - beta * cst(ctl.beta_weight);
         let safe = cst::<T>(ctl.safety);
-        let mut facold = cst::<T>(1e-4);
+        let ln_facold_min = cst::<T>(1e-4).ln();
+        let mut ln_facold = ln_facold_min;
         let mut reject = false;
         let mut last_nonfinite = false;
         let hundredth = cst::<T>(1.01);
@@ -619,13 +640,15 @@ impl<T: Float> Solver<T> {
                     continue;
                 }
                 last_nonfinite = false;
-                let fac11 = err.powf(expo1);
-                // Lund stabilisation, then fac1 <= h_new / h <= fac2.
-                let fac = fac11 / facold.powf(beta);
+                // fac11 = err^expo1 and the Lund stabilisation fac11 / facold^beta, with one
+                // logarithm and one exponential (ln facold is kept from the last acceptance).
+                let ln_err = err.ln();
+                let fac = (expo1 * ln_err - beta * ln_facold).exp();
+                // Then fac1 <= h_new / h <= fac2.
                 let fac = facc2.max(facc1.min(fac / safe));
                 h_next = h_try / fac;
                 if err <= T::one() {
-                    facold = err.max(cst(1e-4));
+                    ln_facold = ln_err.max(ln_facold_min);
                     if h_next.abs() > hmax {
                         h_next = hmax;
                     }
@@ -634,6 +657,7 @@ impl<T: Float> Solver<T> {
                     }
                     reject = false;
                 } else {
+                    let fac11 = (expo1 * ln_err).exp();
                     h = h_try / facc1.min(fac11 / safe);
                     reject = true;
                     stats.rejected += 1;
@@ -663,8 +687,8 @@ impl<T: Float> Solver<T> {
             let mut landing = landing;
             let mut cut = false;
 
-            if ev.m > 0 {
-                if let Some(te) = locate(
+            if ev.m > 0
+                && let Some(te) = locate(
                     system,
                     &mut eng,
                     &mut ev,
@@ -674,34 +698,34 @@ impl<T: Float> Solver<T> {
                     &y,
                     h_try,
                     t_new,
-                ) {
-                    let tol = eps * (cst::<T>(4.0) * te.abs() + h_try);
-                    if te - t <= tol {
-                        // The event is at the start of the step: nothing to report as a step.
-                        event_time = Some(t);
-                        t_new = t;
-                        h_step = T::zero();
-                        landing = false;
-                    } else if te < t_new {
-                        // Cut the step: re-integrate from its start to exactly the event.
-                        h_step = te - t;
-                        t_new = te;
-                        stats.steps += 1;
-                        let (_, finite) = eng.attempt(system, t, &y, h_step, te);
-                        stats.rhs_evals += eng.evals_per_attempt();
-                        if eng.fsal_after_accept() {
-                            stats.rhs_evals += 1;
-                        }
-                        if !finite || !eng.finish_accepted(system, te) {
-                            return Err(IntegrationError::NonFiniteState { t: f64_of(te) });
-                        }
-                        dense_ready = false;
-                        landing = false;
-                        cut = true;
-                        event_time = Some(te);
-                    } else {
-                        event_time = Some(t_new);
+                )
+            {
+                let tol = eps * (cst::<T>(4.0) * te.abs() + h_try);
+                if te - t <= tol {
+                    // The event is at the start of the step: nothing to report as a step.
+                    event_time = Some(t);
+                    t_new = t;
+                    h_step = T::zero();
+                    landing = false;
+                } else if te < t_new {
+                    // Cut the step: re-integrate from its start to exactly the event.
+                    h_step = te - t;
+                    t_new = te;
+                    stats.steps += 1;
+                    let (_, finite) = eng.attempt(system, t, &y, h_step, te);
+                    stats.rhs_evals += eng.evals_per_attempt();
+                    if eng.fsal_after_accept() {
+                        stats.rhs_evals += 1;
                     }
+                    if !finite || !eng.finish_accepted(system, te) {
+                        return Err(IntegrationError::NonFiniteState { t: f64_of(te) });
+                    }
+                    dense_ready = false;
+                    landing = false;
+                    cut = true;
+                    event_time = Some(te);
+                } else {
+                    event_time = Some(t_new);
                 }
             }
 
@@ -865,9 +889,9 @@ impl<T: Float> Solver<T> {
 /// Finds the earliest event root in the accepted step `(t, y) -> (t_new, y_new)` of size
 /// `h`; fills `ev.found` with the events at that time (index order) and returns it.
 #[allow(clippy::too_many_arguments)]
-fn locate<T: Float, S: OdeSystem<T> + ?Sized>(
+fn locate<T: Float, M: Scheme, S: OdeSystem<T> + ?Sized>(
     sys: &S,
-    eng: &mut Engine<T>,
+    eng: &mut Engine<T, M>,
     ev: &mut Events<T>,
     dense_ready: &mut bool,
     evals: &mut usize,

@@ -4,20 +4,18 @@
 //! dense output on demand; the loop around it (step-size decisions, stop times, events,
 //! statistics) lives in the driver.
 
+// Several arrays indexed by component side by side read clearer as index loops.
+#![allow(clippy::needless_range_loop)]
+
 use super::system::OdeSystem;
-use super::tableau::{ErrorEstimator, Tableau};
+use super::tableau::{ErrorEstimator, Scheme};
 use num_traits::Float;
+use std::marker::PhantomData;
 
 /// Converts an `f64` constant to the scalar type.
 #[inline]
 pub(crate) fn cst<T: Float>(x: f64) -> T {
     T::from(x).unwrap_or_else(T::nan)
-}
-
-type RowT<T> = Vec<(usize, T)>;
-
-fn row_t<T: Float>(row: &[(usize, f64)]) -> RowT<T> {
-    row.iter().map(|&(j, a)| (j, cst(a))).collect()
 }
 
 /// Absolute tolerance: one value or one per component.
@@ -37,28 +35,15 @@ impl<T: Float> Atol<T> {
     }
 }
 
-enum ErrT<T> {
-    None,
-    Embedded(RowT<T>),
-    Dop853 { e5: RowT<T>, bhh: RowT<T> },
-}
-
-/// Workspace and coefficients of one solve, allocated once.
-pub(crate) struct Engine<T> {
+/// Workspace of one solve, allocated once; the coefficients are the constants of the
+/// method `M`, so the stage loops are specialised per method at compile time.
+pub(crate) struct Engine<T, M> {
     n: usize,
-    c: Vec<T>,
-    a: Vec<RowT<T>>,
-    b: RowT<T>,
-    n_main: usize,
-    fsal_in_main: bool,
-    fsal: usize,
-    n_dense_extra: usize,
-    error: ErrT<T>,
-    dense_rows: Vec<RowT<T>>,
     /// Stage derivatives, stage `j` at `k[j*n..(j+1)*n]`; stage 0 is `f(t, y)`.
     pub k: Vec<T>,
     /// Stage state scratch.
     ytmp: Vec<T>,
+    scratch2: Vec<T>,
     /// Proposed solution at the end of the last attempted step.
     pub y_new: Vec<T>,
     /// Dense-output coefficients, `n_cont` blocks of `n`.
@@ -67,53 +52,40 @@ pub(crate) struct Engine<T> {
     pub n_cont: usize,
     rtol: T,
     atol: Atol<T>,
+    method: PhantomData<M>,
 }
 
-impl<T: Float> Engine<T> {
-    pub fn new(tab: &Tableau, n: usize, rtol: T, atol: Atol<T>) -> Self {
-        let error = match tab.error {
-            ErrorEstimator::None => ErrT::None,
-            ErrorEstimator::Embedded(e) => ErrT::Embedded(row_t(e)),
-            ErrorEstimator::Dop853 { e5, bhh } => ErrT::Dop853 {
-                e5: row_t(e5),
-                bhh: row_t(bhh),
-            },
-        };
+impl<T: Float, M: Scheme> Engine<T, M> {
+    pub fn new(n: usize, rtol: T, atol: Atol<T>) -> Self {
+        let tab = &M::TAB;
         let n_cont = 4 + tab.dense_rows.len();
         Engine {
             n,
-            c: tab.c.iter().map(|&c| cst(c)).collect(),
-            a: tab.a.iter().map(|r| row_t(r)).collect(),
-            b: row_t(tab.b),
-            n_main: tab.n_main,
-            fsal_in_main: tab.fsal_in_main,
-            fsal: tab.fsal_index(),
-            n_dense_extra: tab.n_dense_extra,
-            error,
-            dense_rows: tab.dense_rows.iter().map(|r| row_t(r)).collect(),
             k: vec![T::zero(); tab.n_stages() * n],
             ytmp: vec![T::zero(); n],
+            scratch2: vec![T::zero(); n],
             y_new: vec![T::zero(); n],
             cont: vec![T::zero(); n_cont * n],
             n_cont,
             rtol,
             atol,
+            method: PhantomData,
         }
     }
 
     /// Evaluations one step attempt costs (stage 0 is reused).
     pub fn evals_per_attempt(&self) -> usize {
-        self.n_main - 1
+        M::TAB.n_main - 1
     }
 
     /// Whether `f(t + h, y_new)` needs an evaluation of its own after acceptance.
     pub fn fsal_after_accept(&self) -> bool {
-        !self.fsal_in_main
+        !M::TAB.fsal_in_main
     }
 
     /// Evaluations building the dense output costs.
     pub fn dense_evals(&self) -> usize {
-        self.n_dense_extra
+        M::TAB.n_dense_extra
     }
 
     /// Error weight of component `i` for states `y0`, `y1`.
@@ -122,15 +94,45 @@ impl<T: Float> Engine<T> {
         self.atol.get(i) + self.rtol * y0.abs().max(y1.abs())
     }
 
-    /// `out = y + h * sum row_j k_j`, summed per component in the order of the row.
-    #[inline]
-    fn combine(k: &[T], n: usize, y: &[T], h: T, row: &[(usize, T)], out: &mut [T]) {
-        for (i, (o, &yi)) in out.iter_mut().zip(y).enumerate() {
-            let mut acc = T::zero();
-            for &(j, a) in row {
-                acc = acc + a * k[j * n + i];
+    /// `out = sum row_j k_j`, each component summed in the order of the row (Hairer's
+    /// order). Four components are accumulated at once so that their sums run in parallel.
+    #[inline(always)]
+    fn lincomb(k: &[T], n: usize, row: &[(usize, f64)], out: &mut [T]) {
+        let zero = T::zero();
+        let mut i = 0;
+        while i + 4 <= n {
+            let (mut a0, mut a1, mut a2, mut a3) = (zero, zero, zero, zero);
+            for &(j, c) in row {
+                let c = cst::<T>(c);
+                let kj = &k[j * n + i..j * n + i + 4];
+                a0 = a0 + c * kj[0];
+                a1 = a1 + c * kj[1];
+                a2 = a2 + c * kj[2];
+                a3 = a3 + c * kj[3];
             }
-            *o = yi + h * acc;
+            let o = &mut out[i..i + 4];
+            o[0] = a0;
+            o[1] = a1;
+            o[2] = a2;
+            o[3] = a3;
+            i += 4;
+        }
+        while i < n {
+            let mut acc = zero;
+            for &(j, c) in row {
+                acc = acc + cst::<T>(c) * k[j * n + i];
+            }
+            out[i] = acc;
+            i += 1;
+        }
+    }
+
+    /// `out = y + h * sum row_j k_j`, the sum taken first as in Hairer's codes.
+    #[inline(always)]
+    fn combine(k: &[T], n: usize, y: &[T], h: T, row: &[(usize, f64)], out: &mut [T]) {
+        Self::lincomb(k, n, row, out);
+        for (o, &yi) in out.iter_mut().zip(y) {
+            *o = yi + h * *o;
         }
     }
 
@@ -154,39 +156,38 @@ impl<T: Float> Engine<T> {
     ) -> (T, bool) {
         let n = self.n;
         let one = T::one();
-        for s in 1..self.n_main {
-            let ts = if self.c[s] == one {
+        let tab = &M::TAB;
+        let fsal = tab.fsal_index();
+        for s in 1..tab.n_main {
+            let ts = if tab.c[s] == 1.0 {
                 t_c1
             } else {
-                t + self.c[s] * h
+                t + cst::<T>(tab.c[s]) * h
             };
-            if self.fsal_in_main && s == self.fsal {
-                Self::combine(&self.k, n, y, h, &self.b, &mut self.y_new);
-                self.ytmp.copy_from_slice(&self.y_new);
+            if tab.fsal_in_main && s == fsal {
+                Self::combine(&self.k, n, y, h, tab.b, &mut self.y_new);
+                sys.rhs(ts, &self.y_new, &mut self.k[s * n..(s + 1) * n]);
             } else {
-                Self::combine(&self.k, n, y, h, &self.a[s], &mut self.ytmp);
+                Self::combine(&self.k, n, y, h, tab.a[s], &mut self.ytmp);
+                self.eval_stage(sys, s, ts);
             }
-            self.eval_stage(sys, s, ts);
         }
         let k = &self.k;
         let mut finite = true;
-        match &self.error {
-            ErrT::None => {
-                Self::combine(k, n, y, h, &self.b, &mut self.y_new);
-                for &v in self.y_new.iter().chain(&k[..self.n_main * n]) {
+        match tab.error {
+            ErrorEstimator::None => {
+                Self::combine(k, n, y, h, tab.b, &mut self.y_new);
+                for &v in self.y_new.iter().chain(&k[..tab.n_main * n]) {
                     finite &= v.is_finite();
                 }
                 (T::zero(), finite)
             }
-            ErrT::Embedded(e) => {
+            ErrorEstimator::Embedded(e) => {
                 // DOPRI5: err = sqrt(sum (h e.k / sk)^2 / n).
+                Self::lincomb(k, n, e, &mut self.ytmp);
                 let mut err = T::zero();
                 for i in 0..n {
-                    let mut acc = T::zero();
-                    for &(j, c) in e {
-                        acc = acc + c * k[j * n + i];
-                    }
-                    let ei = acc * h;
+                    let ei = self.ytmp[i] * h;
                     let yn = self.y_new[i];
                     finite &= yn.is_finite();
                     let sk = self.sk(i, y[i], yn);
@@ -195,28 +196,25 @@ impl<T: Float> Engine<T> {
                 let err = (err / cst(n as f64)).sqrt();
                 (err, finite && err.is_finite())
             }
-            ErrT::Dop853 { e5, bhh } => {
+            ErrorEstimator::Dop853 { e5, bhh } => {
                 // DOP853: the 5th- and 3rd-order estimators, combined.
+                Self::lincomb(k, n, tab.b, &mut self.ytmp);
+                Self::lincomb(k, n, e5, &mut self.scratch2);
                 let mut err = T::zero();
                 let mut err2 = T::zero();
                 for i in 0..n {
-                    let mut incr = T::zero();
-                    for &(j, c) in &self.b {
-                        incr = incr + c * k[j * n + i];
-                    }
+                    let incr = self.ytmp[i];
                     let yn = y[i] + h * incr;
                     self.y_new[i] = yn;
                     finite &= yn.is_finite();
                     let sk = self.sk(i, y[i], yn);
+                    // K4 - BHH1 K1 - BHH2 K9 - BHH3 K12, term by term as in DOP853.
                     let mut e3 = incr;
                     for &(j, c) in bhh {
-                        e3 = e3 - c * k[j * n + i];
+                        e3 = e3 - cst::<T>(c) * k[j * n + i];
                     }
                     err2 = err2 + (e3 / sk) * (e3 / sk);
-                    let mut e = T::zero();
-                    for &(j, c) in e5 {
-                        e = e + c * k[j * n + i];
-                    }
+                    let e = self.scratch2[i];
                     err = err + (e / sk) * (e / sk);
                 }
                 let mut deno = err + cst::<T>(0.01) * err2;
@@ -233,14 +231,11 @@ impl<T: Float> Engine<T> {
     /// acceptance. Returns whether it is finite.
     pub fn finish_accepted<S: OdeSystem<T> + ?Sized>(&mut self, sys: &S, t_c1: T) -> bool {
         let n = self.n;
-        if !self.fsal_in_main {
-            sys.rhs(
-                t_c1,
-                &self.y_new,
-                &mut self.k[self.fsal * n..(self.fsal + 1) * n],
-            );
+        let fsal = M::TAB.fsal_index();
+        if !M::TAB.fsal_in_main {
+            sys.rhs(t_c1, &self.y_new, &mut self.k[fsal * n..(fsal + 1) * n]);
         }
-        self.k[self.fsal * n..(self.fsal + 1) * n]
+        self.k[fsal * n..(fsal + 1) * n]
             .iter()
             .all(|v| v.is_finite())
     }
@@ -249,13 +244,15 @@ impl<T: Float> Engine<T> {
     /// (`CONT` of Hairer's codes), evaluating the dense-only stages first.
     pub fn prepare_dense<S: OdeSystem<T> + ?Sized>(&mut self, sys: &S, t: T, y: &[T], h: T) {
         let n = self.n;
-        for s in self.fsal + 1..self.fsal + 1 + self.n_dense_extra {
-            let ts = t + self.c[s] * h;
-            Self::combine(&self.k, n, y, h, &self.a[s], &mut self.ytmp);
+        let tab = &M::TAB;
+        let fsal = tab.fsal_index();
+        for s in fsal + 1..fsal + 1 + tab.n_dense_extra {
+            let ts = t + cst::<T>(tab.c[s]) * h;
+            Self::combine(&self.k, n, y, h, tab.a[s], &mut self.ytmp);
             self.eval_stage(sys, s, ts);
         }
         let (k, cont) = (&self.k, &mut self.cont);
-        let kf = &k[self.fsal * n..(self.fsal + 1) * n];
+        let kf = &k[fsal * n..(fsal + 1) * n];
         for i in 0..n {
             let ydiff = self.y_new[i] - y[i];
             let bspl = h * k[i] - ydiff;
@@ -264,22 +261,18 @@ impl<T: Float> Engine<T> {
             cont[2 * n + i] = bspl;
             cont[3 * n + i] = ydiff - h * kf[i] - bspl;
         }
-        for (r, row) in self.dense_rows.iter().enumerate() {
+        for (r, row) in tab.dense_rows.iter().enumerate() {
             let block = &mut cont[(4 + r) * n..(5 + r) * n];
-            for (i, o) in block.iter_mut().enumerate() {
-                let mut acc = T::zero();
-                for &(j, d) in row {
-                    acc = acc + d * k[j * n + i];
-                }
-                *o = h * acc;
-            }
+            Self::lincomb(k, n, row, block);
+            block.iter_mut().for_each(|o| *o = h * *o);
         }
     }
 
     /// Copies `f(t + h, y_new)` into stage 0 for the next step.
     pub fn advance_fsal(&mut self) {
         let n = self.n;
-        self.k.copy_within(self.fsal * n..(self.fsal + 1) * n, 0);
+        let fsal = M::TAB.fsal_index();
+        self.k.copy_within(fsal * n..(fsal + 1) * n, 0);
     }
 
     /// Hairer's `HINIT`: initial step-size guess for a method of order `iord`, with

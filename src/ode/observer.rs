@@ -30,7 +30,7 @@ pub enum EventAction {
 pub struct Event<T = f64> {
     /// Index of the event function that crossed zero.
     pub index: usize,
-    /// Time of the crossing [s] (the unit of `t` in the system).
+    /// Time of the crossing \[s\] (the unit of `t` in the system).
     pub t: T,
     /// Actual direction of the crossing: [`Direction::Rising`] or [`Direction::Falling`].
     pub direction: Direction,

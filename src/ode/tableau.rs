@@ -4,6 +4,9 @@
 //! the weights of the propagated solution, the error estimator, the rows of the dense
 //! output and the step-size control constants of the reference code it reproduces.
 
+// The coefficients are copied digit for digit from Hairer's Fortran codes.
+#![allow(clippy::excessive_precision)]
+
 /// A sparse row of stage coefficients: `(stage index, coefficient)`.
 pub(crate) type Row = &'static [(usize, f64)];
 
@@ -63,9 +66,34 @@ pub(crate) struct Tableau {
     pub control: Control,
 }
 
+/// A method whose tableau is a compile-time constant, so that the engine's loops over it
+/// are specialised (unrolled, coefficients folded) for each method.
+pub(crate) trait Scheme {
+    /// The coefficients.
+    const TAB: Tableau;
+}
+
+/// [`RK4`] as a [`Scheme`].
+pub(crate) struct Rk4Scheme;
+impl Scheme for Rk4Scheme {
+    const TAB: Tableau = RK4;
+}
+
+/// [`DOPRI5`] as a [`Scheme`].
+pub(crate) struct Dopri5Scheme;
+impl Scheme for Dopri5Scheme {
+    const TAB: Tableau = DOPRI5;
+}
+
+/// [`DOP853`] as a [`Scheme`].
+pub(crate) struct Dop853Scheme;
+impl Scheme for Dop853Scheme {
+    const TAB: Tableau = DOP853;
+}
+
 impl Tableau {
     /// Index of the stage holding `f(t + h, y_new)`.
-    pub fn fsal_index(&self) -> usize {
+    pub const fn fsal_index(&self) -> usize {
         if self.fsal_in_main {
             self.n_main - 1
         } else {
@@ -74,7 +102,7 @@ impl Tableau {
     }
 
     /// Total number of stage buffers.
-    pub fn n_stages(&self) -> usize {
+    pub const fn n_stages(&self) -> usize {
         self.fsal_index() + 1 + self.n_dense_extra
     }
 }
