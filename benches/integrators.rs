@@ -73,29 +73,25 @@ fn ours(method: Method, f: fn(&[f64], &mut [f64]), y0: &[f64], t_end: f64) -> (V
     (sol.y, sol.stats.rhs_evals)
 }
 
-/// `ode_solvers` with sparse output (no dense output requested), as cheap as it can be.
-fn theirs(dop853: bool, f: fn(&[f64], &mut [f64]), y0: &[f64], t_end: f64) -> (V4, usize) {
-    let sys = Theirs {
-        f,
-        evals: Cell::new(0),
-    };
+/// `ode_solvers` with sparse output (no dense output requested), its default controller
+/// constants spelled out (the same as Hairer's); returns the final state.
+fn theirs(dop853: bool, sys: &Theirs, y0: &[f64], t_end: f64) -> V4 {
     let y0 = V4::from_row_slice(y0);
-    let dx = t_end;
-    let out_type = ode_solvers::dop_shared::OutputType::Sparse;
+    let out = ode_solvers::dop_shared::OutputType::Sparse;
     if dop853 {
         let mut s = ode_solvers::Dop853::from_param(
-            sys, 0.0, t_end, dx, y0, TOL, TOL, 0.9, 0.0, 0.333, 6.0, t_end, 0.0, 100_000, 1000,
-            out_type,
+            sys, 0.0, t_end, t_end, y0, TOL, TOL, 0.9, 0.0, 0.333, 6.0, t_end, 0.0, 100_000, 1000,
+            out,
         );
-        let stats = s.integrate().unwrap();
-        (*s.y_out().last().unwrap(), stats.num_eval as usize)
+        s.integrate().unwrap();
+        *s.y_out().last().unwrap()
     } else {
         let mut s = ode_solvers::Dopri5::from_param(
-            sys, 0.0, t_end, dx, y0, TOL, TOL, 0.9, 0.04, 0.2, 10.0, t_end, 0.0, 100_000, 1000,
-            out_type,
+            sys, 0.0, t_end, t_end, y0, TOL, TOL, 0.9, 0.04, 0.2, 10.0, t_end, 0.0, 100_000, 1000,
+            out,
         );
-        let stats = s.integrate().unwrap();
-        (*s.y_out().last().unwrap(), stats.num_eval as usize)
+        s.integrate().unwrap();
+        *s.y_out().last().unwrap()
     }
 }
 
@@ -114,29 +110,17 @@ fn bench(c: &mut Criterion) {
             let (y, evals) = ours(method, f, &y0, t_end);
             println!("{name}: {label}: {evals} rhs evaluations, y(T) = {y:?}");
         }
-        for (label, is853) in [("ode_solvers Dopri5", false), ("ode_solvers Dop853", true)] {
+        for (label, dop853) in [("ode_solvers Dopri5", false), ("ode_solvers Dop853", true)] {
             let sys = Theirs {
                 f,
                 evals: Cell::new(0),
             };
-            let y0v = V4::from_row_slice(&y0);
-            let out_type = ode_solvers::dop_shared::OutputType::Sparse;
-            let counted = if is853 {
-                let mut s = ode_solvers::Dop853::from_param(
-                    &sys, 0.0, t_end, t_end, y0v, TOL, TOL, 0.9, 0.0, 0.333, 6.0, t_end, 0.0,
-                    100_000, 1000, out_type,
-                );
-                s.integrate().unwrap();
-                sys.evals.get()
-            } else {
-                let mut s = ode_solvers::Dopri5::from_param(
-                    &sys, 0.0, t_end, t_end, y0v, TOL, TOL, 0.9, 0.04, 0.2, 10.0, t_end, 0.0,
-                    100_000, 1000, out_type,
-                );
-                s.integrate().unwrap();
-                sys.evals.get()
-            };
-            println!("{name}: {label}: {counted} rhs evaluations (counted in the system)");
+            let y = theirs(dop853, &sys, &y0, t_end);
+            println!(
+                "{name}: {label}: {} rhs evaluations (counted in the system), y(T) = {:?}",
+                sys.evals.get(),
+                y.as_slice()
+            );
         }
 
         let mut group = c.benchmark_group(name);
@@ -144,17 +128,21 @@ fn bench(c: &mut Criterion) {
             .sample_size(20)
             .measurement_time(Duration::from_secs(2))
             .warm_up_time(Duration::from_millis(500));
+        let sys = Theirs {
+            f,
+            evals: Cell::new(0),
+        };
         group.bench_function("geardyn Dopri5", |b| {
             b.iter(|| ours(Method::Dopri5, f, black_box(&y0), t_end))
         });
         group.bench_function("ode_solvers Dopri5", |b| {
-            b.iter(|| theirs(false, f, black_box(&y0), t_end))
+            b.iter(|| theirs(false, &sys, black_box(&y0), t_end))
         });
         group.bench_function("geardyn Dop853", |b| {
             b.iter(|| ours(Method::Dop853, f, black_box(&y0), t_end))
         });
         group.bench_function("ode_solvers Dop853", |b| {
-            b.iter(|| theirs(true, f, black_box(&y0), t_end))
+            b.iter(|| theirs(true, &sys, black_box(&y0), t_end))
         });
         group.finish();
     }

@@ -143,6 +143,28 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         sys.rhs(ts, &self.ytmp, &mut self.k[s * n..(s + 1) * n]);
     }
 
+    /// Main stage `s` of a step (nothing if the method has fewer stages).
+    #[inline(always)]
+    fn stage<S: OdeSystem<T> + ?Sized>(&mut self, sys: &S, s: usize, t: T, y: &[T], h: T, t_c1: T) {
+        let tab = &M::TAB;
+        if s >= tab.n_main {
+            return;
+        }
+        let n = self.n;
+        let ts = if tab.c[s] == 1.0 {
+            t_c1
+        } else {
+            t + cst::<T>(tab.c[s]) * h
+        };
+        if tab.fsal_in_main && s == tab.fsal_index() {
+            Self::combine(&self.k, n, y, h, tab.b, &mut self.y_new);
+            sys.rhs(ts, &self.y_new, &mut self.k[s * n..(s + 1) * n]);
+        } else {
+            Self::combine(&self.k, n, y, h, tab.a[s], &mut self.ytmp);
+            self.eval_stage(sys, s, ts);
+        }
+    }
+
     /// Computes the main stages of a step of size `h` from `(t, y)` (with `k[0] = f(t, y)`)
     /// and the proposed `y_new`; stages with node 1 are evaluated at `t_c1`. Returns the
     /// error norm (`0` for fixed-step methods) and whether everything stayed finite.
@@ -157,21 +179,20 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         let n = self.n;
         let one = T::one();
         let tab = &M::TAB;
-        let fsal = tab.fsal_index();
-        for s in 1..tab.n_main {
-            let ts = if tab.c[s] == 1.0 {
-                t_c1
-            } else {
-                t + cst::<T>(tab.c[s]) * h
-            };
-            if tab.fsal_in_main && s == fsal {
-                Self::combine(&self.k, n, y, h, tab.b, &mut self.y_new);
-                sys.rhs(ts, &self.y_new, &mut self.k[s * n..(s + 1) * n]);
-            } else {
-                Self::combine(&self.k, n, y, h, tab.a[s], &mut self.ytmp);
-                self.eval_stage(sys, s, ts);
-            }
-        }
+        // Stages written out one by one: with a constant stage index the row is a constant
+        // and its loop unrolls with the coefficients folded in.
+        self.stage(sys, 1, t, y, h, t_c1);
+        self.stage(sys, 2, t, y, h, t_c1);
+        self.stage(sys, 3, t, y, h, t_c1);
+        self.stage(sys, 4, t, y, h, t_c1);
+        self.stage(sys, 5, t, y, h, t_c1);
+        self.stage(sys, 6, t, y, h, t_c1);
+        self.stage(sys, 7, t, y, h, t_c1);
+        self.stage(sys, 8, t, y, h, t_c1);
+        self.stage(sys, 9, t, y, h, t_c1);
+        self.stage(sys, 10, t, y, h, t_c1);
+        self.stage(sys, 11, t, y, h, t_c1);
+        const { assert!(M::TAB.n_main <= 12) };
         let k = &self.k;
         let mut finite = true;
         match tab.error {
