@@ -12,6 +12,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 const MU: f64 = 0.012277471;
+#[allow(clippy::excessive_precision)] // the digits as Hairer publishes them
 const Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
 const PERIOD: f64 = 17.0652165601579625588917206249;
 const TOL: f64 = 1e-10;

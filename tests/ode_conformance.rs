@@ -100,8 +100,8 @@ impl Observer for DenseProbe {
         // The interpolant reaches the step's end state.
         let near_end = b - (b - a) * 1e-9;
         step.dense(near_end, &mut y);
-        for i in 0..2 {
-            assert_abs_diff_eq!(y[i], step.y()[i], epsilon = 1e-6);
+        for (yi, end) in y.iter().zip(step.y()) {
+            assert_abs_diff_eq!(*yi, *end, epsilon = 1e-6);
         }
         self.last_end = Some((b, step.y().to_vec()));
         self.steps += 1;

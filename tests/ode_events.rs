@@ -44,7 +44,7 @@ impl Observer for Recorder {
         self.events.push(*event);
         match self.restitution {
             Some(e) => {
-                y[1] = -e * y[1];
+                y[1] *= -e;
                 EventAction::Reset
             }
             None => EventAction::Continue,

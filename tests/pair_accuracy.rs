@@ -32,7 +32,12 @@ fn max_dte_error(a: &geardyn::Response, b: &geardyn::Response) -> f64 {
 fn paper_case_is_as_accurate_as_the_scipy_script_with_fewer_evaluations() {
     let pair = paper_pair();
     let reference = pair
-        .simulate(&Simulation::new(0.2).method(Method::Dop853).rtol(1e-13).atol(1e-16))
+        .simulate(
+            &Simulation::new(0.2)
+                .method(Method::Dop853)
+                .rtol(1e-13)
+                .atol(1e-16),
+        )
         .unwrap();
     let run = pair
         .simulate(&Simulation::new(0.2).rtol(1e-6).atol(1e-12))

@@ -13,6 +13,7 @@ pub fn all_methods() -> [Method; 3] {
 pub struct Arenstorf;
 
 pub const ARENSTORF_MU: f64 = 0.012277471;
+#[allow(clippy::excessive_precision)] // the digits as Hairer publishes them
 pub const ARENSTORF_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.00158510637908252240537862224];
 pub const ARENSTORF_PERIOD: f64 = 17.0652165601579625588917206249;
 
