@@ -59,6 +59,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod error;
+mod fastmath;
 pub use error::{Error, IntegrationError, Result};
 
 mod geometry;

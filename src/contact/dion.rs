@@ -194,7 +194,7 @@ impl DionContact {
     #[inline]
     fn weight(&self, u: f64) -> f64 {
         if u < self.smoothing {
-            0.5 * (1.0 - (self.pi_over_eps * u).cos())
+            crate::fastmath::haversin(self.pi_over_eps * u)
         } else {
             1.0
         }

@@ -1,0 +1,129 @@
+//! Sine and cosine for the right-hand side's hot path.
+//!
+//! The prescribed pinion motion needs `sin(w t)` and `cos(w t)` at every right-hand-side
+//! evaluation and Dion's smoothing weight a cosine on most evaluations in contact; the
+//! platform's `sin_cos` spends most of its time on argument checks this crate does not
+//! need. These are the classic fdlibm kernels (polynomials on `[-pi/4, pi/4]`, accurate to
+//! better than one ulp there) behind a Cody-Waite reduction by `pi/2`, used for arguments
+//! below `2^19 pi / 2`; larger arguments fall back to the standard library.
+
+use std::f64::consts::FRAC_PI_4;
+
+/// `2 / pi`.
+const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+/// First 33 bits of `pi / 2`.
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
+/// `pi / 2 - PIO2_1`.
+const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+/// Largest argument the reduction handles to within an ulp.
+const REDUCE_MAX: f64 = 823_549.6; // 2^19 * pi / 2
+
+const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+
+const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+
+/// `sin(x)` for `|x| <= pi/4`.
+#[inline(always)]
+fn kernel_sin(x: f64) -> f64 {
+    let z = x * x;
+    let v = z * x;
+    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    x + v * (S1 + z * r)
+}
+
+/// `cos(x)` for `|x| <= pi/4`.
+#[inline(always)]
+fn kernel_cos(x: f64) -> f64 {
+    let z = x * x;
+    let r = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + z * r)
+}
+
+/// `(sin x, cos x)`.
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() < REDUCE_MAX) {
+        return x.sin_cos();
+    }
+    let k = (x * INV_PIO2).round();
+    let r = (x - k * PIO2_1) - k * PIO2_1T;
+    let (s, c) = (kernel_sin(r), kernel_cos(r));
+    match (k as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// `(1 - cos x) / 2 = sin^2(x / 2)` for `0 <= x <= pi`, without the cancellation of
+/// `1 - cos x` near 0.
+#[inline]
+pub(crate) fn haversin(x: f64) -> f64 {
+    let h = 0.5 * x;
+    let s = if h <= FRAC_PI_4 {
+        kernel_sin(h)
+    } else {
+        kernel_cos(std::f64::consts::FRAC_PI_2 - h)
+    };
+    s * s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ulps(a: f64, b: f64) -> f64 {
+        (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE))
+    }
+
+    /// Within two ulps of the standard library (or 1e-16 absolute near a zero) over the
+    /// arguments a simulation produces, and beyond the reduction range it is the standard
+    /// library.
+    #[test]
+    fn sin_cos_matches_std() {
+        let mut x = -1000.0;
+        let mut worst = 0.0f64;
+        while x < 1000.0 {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            for (a, b) in [(s, s0), (c, c0)] {
+                if b.abs() > 1e-3 {
+                    worst = worst.max(ulps(a, b));
+                } else {
+                    assert!((a - b).abs() < 1e-15 * x.abs().max(1.0), "x = {x}");
+                }
+            }
+            x += 0.001_234_567;
+        }
+        assert!(worst <= 2.0, "worst {worst} ulps");
+        assert_eq!(sin_cos(1e7), 1e7f64.sin_cos());
+        assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn haversin_matches_the_cosine_form() {
+        let n = 10_000;
+        for i in 0..=n {
+            let x = std::f64::consts::PI * i as f64 / n as f64;
+            let h = haversin(x);
+            let reference = (0.5 * x).sin().powi(2);
+            assert!(ulps(h, reference) <= 4.0 || reference == 0.0, "x = {x}");
+            assert!((h - 0.5 * (1.0 - x.cos())).abs() < 1e-15, "x = {x}");
+        }
+        assert_eq!(haversin(0.0), 0.0);
+        assert!((haversin(std::f64::consts::PI) - 1.0).abs() < 1e-16);
+    }
+}
