@@ -1,43 +1,62 @@
 //! Rattle metrics of a simulated response.
 //!
-//! Definitions (all over the samples and impacts at or after `t_from`):
+//! Definitions (all over the samples and impacts at or after a start time `t_from` [s],
+//! so that a transient can be left out; the analysed window runs from the first sample at
+//! or after `t_from` to the last sample, and lasts `T` [s]):
 //!
-//! - **impacts per flank**: contact onsets located by the integrator, per flank;
-//!   **per excitation cycle**: divided by the number of excitation periods `f_e (t_end -
-//!   t_from)`;
-//! - **impact velocity**: the gap rate `|d delta / dt|` at onset;
-//! - **impact energy**: `1/2 m_eff v^2` with the pair's effective mass along the line of
-//!   action, `m_eff = 1 / (R_pb^2 / J_p + R_gb^2 / J_g)` — the kinetic energy of the
-//!   relative torsional motion the impact has to absorb (lateral compliance ignored);
-//! - **single-sided sequences**: maximal runs of consecutive impacts on the same flank; a
-//!   new sequence starts when the impacting flank changes (a double-sided impact);
-//! - **contact-time fraction**: share of the samples in which the flank is engaged;
-//! - **rattle index**: RMS of the gear's angular acceleration about its mean, the common
-//!   rattle-severity measure of idle-gear studies (for example Kadmiri, Rigaud,
-//!   Perret-Liaudet & Vary, J. Sound Vib. 331 (2012)): the housing hears the gear's
-//!   acceleration through the bearings;
-//! - **force RMS**: RMS of each flank's normal force and of each gear's bearing force.
+//! - **impacts per flank**: the contact onsets ([`Impact`]) the integrator located as
+//!   events, per flank; **per excitation cycle**: divided by the number of excitation
+//!   periods in the window, `f_e T`;
+//! - **impact velocity**: the gap rate `|d delta / dt|` at onset [m/s] (the relative
+//!   approach speed of the flanks along their line of action);
+//! - **impact energy**: `1/2 m v^2` [J] per impact with the mass `m` [kg] that the impact
+//!   has to stop, summed per flank. For a prescribed pinion motion (the paper's idling
+//!   case, eq. 17) the pinion is a motion source, so only the gear's inertia counts,
+//!   `m = J_g / R_gb^2`; for a torque-driven pinion the two free gears meet with the reduced
+//!   mass of the torsional mode, `m = 1 / (R_pb^2 / J_p + R_gb^2 / J_g)`
+//!   ([`GearPair::effective_mass`]). [`impact_mass`] picks the right one; lateral (bearing)
+//!   compliance is ignored in both;
+//! - **single-sided sequences**: maximal runs of consecutive impacts on the same flank
+//!   (the paper's "single-sided impacts", section 3); a new sequence starts when the
+//!   impacting flank changes, which is a double-sided impact (a **side change**);
+//! - **contact-time fraction**: share of the window's samples in which the flank is engaged;
+//! - **rattle index**: RMS of the gear's angular acceleration about its mean [rad/s^2],
+//!   the rattle-severity measure of idle-gear studies (Brancati, Rocca & Russo, J. Sound
+//!   Vib. 303 (2007); Tangasawi, Theodossiades & Rahnejat, J. Sound Vib. 308 (2007)): the
+//!   housing hears the gear's acceleration through the bearings. Without rattle the gear
+//!   follows the pinion rigidly and the index is the kinematic value
+//!   `(R_pb / R_gb) A / sqrt(2)` of a prescribed motion `thetaddot_p = A sin(w t)`;
+//!   impacts raise it above that;
+//! - **force RMS**: RMS of each flank's normal force and of each gear's bearing force [N]
+//!   (the paths into the housing).
+//!
+//! The metrics are computed in one pass: [`RattleAccumulator`] is a
+//! [`ResponseObserver`], so a long run can be reduced to its metrics without keeping its
+//! samples ([`GearPair::simulate_with`]); [`RattleMetrics::new`] replays a stored
+//! [`Response`] through the same accumulator.
 
-use crate::{Error, Flank, Impact, Response, Result};
+use crate::{
+    Error, Flank, GearPair, Impact, PinionDrive, Response, ResponseObserver, Result, Sample,
+};
 
 /// Rattle metrics of one response; see the [module docs](self) for the definitions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RattleMetrics {
     /// Impacts `[drive, coast]`.
     pub impacts: [usize; 2],
-    /// Impacts per excitation cycle `[drive, coast]`.
+    /// Impacts per excitation cycle `[drive, coast]` (0 for a window of zero length).
     pub impacts_per_cycle: [f64; 2],
     /// Mean impact velocity `[drive, coast]` [m/s] (0 without impacts).
     pub mean_impact_velocity: [f64; 2],
-    /// Largest impact velocity `[drive, coast]` [m/s].
+    /// Largest impact velocity `[drive, coast]` [m/s] (0 without impacts).
     pub max_impact_velocity: [f64; 2],
     /// Total impact energy `[drive, coast]` [J].
     pub impact_energy: [f64; 2],
     /// The single-sided sequences in time order: the flank and how many impacts it took.
     pub sequences: Vec<(Flank, usize)>,
-    /// Number of contact side changes (double-sided impacts).
+    /// Number of contact side changes (double-sided impacts): `sequences.len() - 1`, or 0.
     pub side_changes: usize,
-    /// Contact-time fraction `[drive, coast]`.
+    /// Contact-time fraction `[drive, coast]` [-].
     pub contact_fraction: [f64; 2],
     /// RMS gear angular acceleration about its mean [rad/s^2].
     pub rattle_index: f64,
@@ -45,133 +64,396 @@ pub struct RattleMetrics {
     pub mesh_force_rms: [f64; 2],
     /// RMS bearing force `[pinion, gear]` [N].
     pub bearing_force_rms: [f64; 2],
-    /// Length of the analysed window [s].
+    /// Length of the analysed window `T` [s].
     pub duration: f64,
+    /// Number of samples in the window.
+    pub samples: usize,
 }
 
 impl RattleMetrics {
-    /// Computes the metrics of `response` from `t_from` on.
+    /// Computes the metrics of `response` from `t_from` [s] on.
     ///
-    /// `effective_mass` [kg] (see [`GearPair::effective_mass`](crate::GearPair::effective_mass))
-    /// weighs the impact energies; `excitation_frequency` [Hz] normalizes the impact counts.
+    /// `impact_mass` [kg] weighs the impact energies (see [`impact_mass`] for the value
+    /// that fits a pair); `excitation_frequency` [Hz] normalizes the impact counts.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] if `effective_mass` or `excitation_frequency` is not
-    /// finite and positive, or if no sample lies at or after `t_from`.
+    /// [`Error::InvalidParameter`] if `impact_mass` or `excitation_frequency` is not finite
+    /// and positive, if `t_from` is NaN, if the response's sample columns have different
+    /// lengths, or if no sample lies at or after `t_from`.
+    ///
+    /// # Examples
+    /// ```
+    /// use geardyn::analysis::RattleMetrics;
+    /// use geardyn::{Flank, Impact, Response, Sample};
+    ///
+    /// # fn main() -> geardyn::Result<()> {
+    /// let mut response = Response::default();
+    /// let mut s = Sample { t: 0.0, ..geardyn::GearPair::table1().sample(0.0, &[0.0; 10]) };
+    /// for i in 0..=100 {
+    ///     s.t = i as f64 * 1e-3; // 0.1 s at 1 kHz
+    ///     response.push(&s);
+    /// }
+    /// response.impacts = vec![
+    ///     Impact { t: 0.01, flank: Flank::Drive, velocity: 0.02 },
+    ///     Impact { t: 0.05, flank: Flank::Coast, velocity: -0.04 },
+    /// ];
+    /// let m = RattleMetrics::new(&response, 2.0, 30.0, 0.0)?;
+    /// assert_eq!(m.impacts, [1, 1]);
+    /// assert!((m.impacts_per_cycle[0] - 1.0 / 3.0).abs() < 1e-12); // 3 cycles in 0.1 s
+    /// assert!((m.impact_energy[1] - 0.5 * 2.0 * 0.04 * 0.04).abs() < 1e-15);
+    /// assert_eq!(m.side_changes, 1);
+    /// # Ok(())
+    /// # }
+    /// ```
     pub fn new(
         response: &Response,
-        effective_mass: f64,
+        impact_mass: f64,
         excitation_frequency: f64,
         t_from: f64,
     ) -> Result<Self> {
-        if !(effective_mass > 0.0) || !effective_mass.is_finite() {
+        let mut acc = RattleAccumulator::new(impact_mass, excitation_frequency, t_from)?;
+        let n = response.len();
+        let columns = [
+            ("response.dte", response.dte.len()),
+            ("response.dte_rate", response.dte_rate.len()),
+            ("response.gap_coast", response.gap_coast.len()),
+            ("response.theta_p", response.theta_p.len()),
+            ("response.omega_p", response.omega_p.len()),
+            ("response.theta_g", response.theta_g.len()),
+            ("response.omega_g", response.omega_g.len()),
+            ("response.x_p", response.x_p.len()),
+            ("response.x_g", response.x_g.len()),
+            ("response.y_p", response.y_p.len()),
+            ("response.y_g", response.y_g.len()),
+            ("response.force_drive", response.force_drive.len()),
+            ("response.force_coast", response.force_coast.len()),
+            ("response.k_drive", response.k_drive.len()),
+            ("response.k_coast", response.k_coast.len()),
+            ("response.contact", response.contact.len()),
+            ("response.drive_torque", response.drive_torque.len()),
+            ("response.alpha_g", response.alpha_g.len()),
+            (
+                "response.bearing_force_pinion",
+                response.bearing_force_pinion.len(),
+            ),
+            (
+                "response.bearing_force_gear",
+                response.bearing_force_gear.len(),
+            ),
+        ];
+        if let Some((name, len)) = columns.iter().find(|(_, len)| *len != n) {
             return Err(Error::invalid(
-                "effective_mass",
-                effective_mass,
-                "must be finite and positive",
+                name,
+                *len as f64,
+                format!("column length must equal the number of times {n}"),
+            ));
+        }
+        for i in 0..n {
+            acc.on_sample(&response.sample(i));
+        }
+        for impact in &response.impacts {
+            acc.on_impact(impact);
+        }
+        acc.finish()
+    }
+
+    /// Computes the metrics of a `response` of `pair` from `t_from` [s] on, with the pair's
+    /// [`impact_mass`] and the excitation frequency of its prescribed pinion motion.
+    ///
+    /// # Errors
+    /// As [`RattleMetrics::new`]; and [`Error::InvalidParameter`] naming `drive` if the
+    /// pinion is torque-driven (then there is no excitation frequency to count cycles
+    /// with: use [`RattleMetrics::new`]).
+    pub fn of_pair(response: &Response, pair: &GearPair, t_from: f64) -> Result<Self> {
+        Self::new(
+            response,
+            impact_mass(pair),
+            excitation_frequency(pair)?,
+            t_from,
+        )
+    }
+
+    /// Total impacts per excitation cycle, both flanks together.
+    pub fn total_impacts_per_cycle(&self) -> f64 {
+        self.impacts_per_cycle[0] + self.impacts_per_cycle[1]
+    }
+
+    /// Mean length of the single-sided sequences on `flank` (0 if none).
+    pub fn mean_sequence_length(&self, flank: Flank) -> f64 {
+        let (runs, impacts) = self
+            .sequences
+            .iter()
+            .filter(|(f, _)| *f == flank)
+            .fold((0usize, 0usize), |(r, i), (_, n)| (r + 1, i + n));
+        if runs == 0 {
+            0.0
+        } else {
+            impacts as f64 / runs as f64
+        }
+    }
+}
+
+/// The mass [kg] whose relative motion a tooth impact of `pair` stops, for impact energies
+/// `1/2 m v^2`: `J_g / R_gb^2` under a prescribed pinion motion (the pinion is a motion
+/// source of unbounded inertia), the torsional reduced mass
+/// [`GearPair::effective_mass`] `= 1 / (R_pb^2 / J_p + R_gb^2 / J_g)` under an applied
+/// pinion torque. Lateral compliance is ignored.
+///
+/// # Examples
+/// ```
+/// let pair = geardyn::GearPair::table1();
+/// let r_gb = pair.geometry().gear_base_radius();
+/// let m = geardyn::analysis::impact_mass(&pair);
+/// assert!((m - pair.inertia()[1] / (r_gb * r_gb)).abs() < 1e-12);
+/// assert!(m > pair.effective_mass()); // the prescribed pinion does not recoil
+/// ```
+///
+/// # References
+/// Chen, Shao & Lim (2012), eqs. 14b and 17; MODEL.md section 6.
+pub fn impact_mass(pair: &GearPair) -> f64 {
+    match pair.drive() {
+        PinionDrive::Prescribed(_) => {
+            let r_gb = pair.geometry().gear_base_radius();
+            pair.inertia()[1] / (r_gb * r_gb)
+        }
+        _ => pair.effective_mass(),
+    }
+}
+
+/// The excitation frequency of the pair's prescribed pinion motion [Hz].
+pub(crate) fn excitation_frequency(pair: &GearPair) -> Result<f64> {
+    match pair.drive() {
+        PinionDrive::Prescribed(m) => Ok(m.excitation_frequency()),
+        _ => Err(Error::invalid(
+            "drive",
+            f64::NAN,
+            "needs a prescribed pinion motion to define the excitation frequency",
+        )),
+    }
+}
+
+/// Reduces a stream of samples and impacts to [`RattleMetrics`] in one pass.
+///
+/// Pass it to [`GearPair::simulate_with`] to get a long run's metrics without keeping its
+/// samples, then call [`RattleAccumulator::finish`]. Samples must arrive in time order;
+/// impacts in time order among themselves (not necessarily interleaved with the samples).
+///
+/// # Examples
+/// ```
+/// use geardyn::analysis::{RattleAccumulator, impact_mass};
+/// use geardyn::{Flank, GearPair, Simulation};
+///
+/// # fn main() -> geardyn::Result<()> {
+/// let pair = GearPair::table1(); // A = 1000 rad/s^2 at 30 Hz: rattles
+/// let mut acc = RattleAccumulator::new(impact_mass(&pair), 30.0, 0.02)?;
+/// pair.simulate_with(&Simulation::new(0.06), &mut acc)?;
+/// let metrics = acc.finish()?;
+/// assert!(metrics.impacts[0] > 0 && metrics.impacts[1] > 0);
+/// # Ok(())
+/// # }
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RattleAccumulator {
+    impact_mass: f64,
+    excitation_frequency: f64,
+    t_from: f64,
+    first_t: Option<f64>,
+    last_t: f64,
+    samples: usize,
+    engaged: [usize; 2],
+    alpha_mean: f64,
+    alpha_m2: f64,
+    force_sq: [f64; 2],
+    bearing_sq: [f64; 2],
+    impacts: [usize; 2],
+    velocity_sum: [f64; 2],
+    velocity_max: [f64; 2],
+    energy: [f64; 2],
+    sequences: Vec<(Flank, usize)>,
+}
+
+impl RattleAccumulator {
+    /// An empty accumulator for impact mass `impact_mass` [kg] (see [`impact_mass`]),
+    /// excitation frequency `excitation_frequency` [Hz], counting from `t_from` [s] on.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] if `impact_mass` or `excitation_frequency` is not finite
+    /// and positive, or if `t_from` is NaN.
+    pub fn new(impact_mass: f64, excitation_frequency: f64, t_from: f64) -> Result<Self> {
+        if !(impact_mass > 0.0) || !impact_mass.is_finite() {
+            return Err(Error::invalid(
+                "impact_mass",
+                impact_mass,
+                "must be finite and positive [kg]",
             ));
         }
         if !(excitation_frequency > 0.0) || !excitation_frequency.is_finite() {
             return Err(Error::invalid(
                 "excitation_frequency",
                 excitation_frequency,
-                "must be finite and positive",
+                "must be finite and positive [Hz]",
             ));
         }
-        let start = response
-            .t
-            .iter()
-            .position(|&t| t >= t_from)
-            .ok_or_else(|| Error::invalid("t_from", t_from, "no sample at or after this time"))?;
-        let t_end = *response.t.last().expect("non-empty");
-        let duration = t_end - response.t[start];
-        let cycles = excitation_frequency * duration;
-        let impacts: Vec<&Impact> = response.impacts.iter().filter(|i| i.t >= t_from).collect();
-
-        let mut count = [0usize; 2];
-        let mut v_sum = [0.0; 2];
-        let mut v_max = [0.0f64; 2];
-        let mut energy = [0.0; 2];
-        let mut sequences: Vec<(Flank, usize)> = Vec::new();
-        for imp in &impacts {
-            let f = flank_index(imp.flank);
-            let v = imp.velocity.abs();
-            count[f] += 1;
-            v_sum[f] += v;
-            v_max[f] = v_max[f].max(v);
-            energy[f] += 0.5 * effective_mass * v * v;
-            match sequences.last_mut() {
-                Some((flank, n)) if *flank == imp.flank => *n += 1,
-                _ => sequences.push((imp.flank, 1)),
-            }
+        if t_from.is_nan() {
+            return Err(Error::invalid("t_from", t_from, "must not be NaN [s]"));
         }
-        let side_changes = sequences.len().saturating_sub(1);
-        let mean = |f: usize| {
-            if count[f] == 0 {
-                0.0
-            } else {
-                v_sum[f] / count[f] as f64
-            }
-        };
-
-        let window = start..response.len();
-        let rms = |x: &[f64]| {
-            let s = &x[window.clone()];
-            (s.iter().map(|v| v * v).sum::<f64>() / s.len() as f64).sqrt()
-        };
-        let alpha = &response.alpha_g[window.clone()];
-        let alpha_mean = alpha.iter().sum::<f64>() / alpha.len() as f64;
-        let rattle_index = (alpha
-            .iter()
-            .map(|a| (a - alpha_mean) * (a - alpha_mean))
-            .sum::<f64>()
-            / alpha.len() as f64)
-            .sqrt();
-        Ok(RattleMetrics {
-            impacts: count,
-            impacts_per_cycle: if cycles > 0.0 {
-                [count[0] as f64 / cycles, count[1] as f64 / cycles]
-            } else {
-                [0.0; 2]
-            },
-            mean_impact_velocity: [mean(0), mean(1)],
-            max_impact_velocity: v_max,
-            impact_energy: energy,
-            sequences,
-            side_changes,
-            contact_fraction: [
-                response.contact_fraction(Flank::Drive, t_from),
-                response.contact_fraction(Flank::Coast, t_from),
-            ],
-            rattle_index,
-            mesh_force_rms: [rms(&response.force_drive), rms(&response.force_coast)],
-            bearing_force_rms: [
-                rms(&response.bearing_force_pinion),
-                rms(&response.bearing_force_gear),
-            ],
-            duration,
+        Ok(Self {
+            impact_mass,
+            excitation_frequency,
+            t_from,
+            first_t: None,
+            last_t: f64::NEG_INFINITY,
+            samples: 0,
+            engaged: [0; 2],
+            alpha_mean: 0.0,
+            alpha_m2: 0.0,
+            force_sq: [0.0; 2],
+            bearing_sq: [0.0; 2],
+            impacts: [0; 2],
+            velocity_sum: [0.0; 2],
+            velocity_max: [0.0; 2],
+            energy: [0.0; 2],
+            sequences: Vec::new(),
         })
     }
 
-    /// Mean length of the single-sided sequences on `flank` (0 if none).
-    pub fn mean_sequence_length(&self, flank: Flank) -> f64 {
-        let runs: Vec<usize> = self
-            .sequences
-            .iter()
-            .filter(|(f, _)| *f == flank)
-            .map(|(_, n)| *n)
-            .collect();
-        if runs.is_empty() {
-            0.0
-        } else {
-            runs.iter().sum::<usize>() as f64 / runs.len() as f64
+    /// An accumulator for `pair`: its [`impact_mass`] and the excitation frequency of its
+    /// prescribed pinion motion.
+    ///
+    /// # Errors
+    /// As [`RattleAccumulator::new`]; [`Error::InvalidParameter`] naming `drive` if the
+    /// pinion is torque-driven.
+    pub fn for_pair(pair: &GearPair, t_from: f64) -> Result<Self> {
+        Self::new(impact_mass(pair), excitation_frequency(pair)?, t_from)
+    }
+
+    /// The metrics of everything received so far.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `t_from` if no sample at or after it arrived.
+    pub fn finish(&self) -> Result<RattleMetrics> {
+        let Some(first) = self.first_t else {
+            return Err(Error::invalid(
+                "t_from",
+                self.t_from,
+                "no sample at or after this time [s]",
+            ));
+        };
+        let n = self.samples as f64;
+        let duration = self.last_t - first;
+        let cycles = self.excitation_frequency * duration;
+        let per_cycle = |f: usize| {
+            if cycles > 0.0 {
+                self.impacts[f] as f64 / cycles
+            } else {
+                0.0
+            }
+        };
+        let mean_velocity = |f: usize| {
+            if self.impacts[f] == 0 {
+                0.0
+            } else {
+                self.velocity_sum[f] / self.impacts[f] as f64
+            }
+        };
+        let rms = |sq: f64| (sq / n).sqrt();
+        Ok(RattleMetrics {
+            impacts: self.impacts,
+            impacts_per_cycle: [per_cycle(0), per_cycle(1)],
+            mean_impact_velocity: [mean_velocity(0), mean_velocity(1)],
+            max_impact_velocity: self.velocity_max,
+            impact_energy: self.energy,
+            sequences: self.sequences.clone(),
+            side_changes: self.sequences.len().saturating_sub(1),
+            contact_fraction: [self.engaged[0] as f64 / n, self.engaged[1] as f64 / n],
+            rattle_index: (self.alpha_m2 / n).max(0.0).sqrt(),
+            mesh_force_rms: [rms(self.force_sq[0]), rms(self.force_sq[1])],
+            bearing_force_rms: [rms(self.bearing_sq[0]), rms(self.bearing_sq[1])],
+            duration,
+            samples: self.samples,
+        })
+    }
+}
+
+impl ResponseObserver for RattleAccumulator {
+    fn on_sample(&mut self, s: &Sample) {
+        if !(s.t >= self.t_from) {
+            return;
+        }
+        if self.first_t.is_none() {
+            self.first_t = Some(s.t);
+        }
+        self.last_t = s.t;
+        self.samples += 1;
+        for (f, flank) in Flank::BOTH.into_iter().enumerate() {
+            self.engaged[f] += usize::from(s.contact.engages(flank));
+        }
+        // Welford's update of the mean and the sum of squared deviations.
+        let delta = s.alpha_g - self.alpha_mean;
+        self.alpha_mean += delta / self.samples as f64;
+        self.alpha_m2 += delta * (s.alpha_g - self.alpha_mean);
+        self.force_sq[0] += s.force_drive * s.force_drive;
+        self.force_sq[1] += s.force_coast * s.force_coast;
+        self.bearing_sq[0] += s.bearing_force_pinion * s.bearing_force_pinion;
+        self.bearing_sq[1] += s.bearing_force_gear * s.bearing_force_gear;
+    }
+
+    fn on_impact(&mut self, impact: &Impact) {
+        if !(impact.t >= self.t_from) {
+            return;
+        }
+        let f = match impact.flank {
+            Flank::Drive => 0,
+            Flank::Coast => 1,
+        };
+        let v = impact.velocity.abs();
+        self.impacts[f] += 1;
+        self.velocity_sum[f] += v;
+        self.velocity_max[f] = self.velocity_max[f].max(v);
+        self.energy[f] += 0.5 * self.impact_mass * v * v;
+        match self.sequences.last_mut() {
+            Some((flank, n)) if *flank == impact.flank => *n += 1,
+            _ => self.sequences.push((impact.flank, 1)),
         }
     }
 }
 
-fn flank_index(flank: Flank) -> usize {
-    match flank {
-        Flank::Drive => 0,
-        Flank::Coast => 1,
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn welford_matches_the_two_pass_variance() {
+        let mut acc = RattleAccumulator::new(1.0, 10.0, 0.0).unwrap();
+        let pair = GearPair::table1();
+        let mut s = pair.sample(0.0, &pair.initial_state());
+        let values: Vec<f64> = (0..50).map(|i| 1e4 + (i as f64 * 0.7).sin()).collect();
+        for (i, &a) in values.iter().enumerate() {
+            s.t = i as f64;
+            s.alpha_g = a;
+            acc.on_sample(&s);
+        }
+        let mean = values.iter().sum::<f64>() / 50.0;
+        let var = values.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / 50.0;
+        let m = acc.finish().unwrap();
+        approx::assert_relative_eq!(m.rattle_index, var.sqrt(), max_relative = 1e-9);
+    }
+
+    #[test]
+    fn impacts_before_the_window_are_ignored() {
+        let mut acc = RattleAccumulator::new(1.0, 10.0, 1.0).unwrap();
+        for t in [0.5, 1.0, 1.5] {
+            acc.on_impact(&Impact {
+                t,
+                flank: Flank::Coast,
+                velocity: -1.0,
+            });
+        }
+        assert!(acc.finish().is_err()); // no sample yet
+        let pair = GearPair::table1();
+        acc.on_sample(&pair.sample(2.0, &pair.initial_state()));
+        let m = acc.finish().unwrap();
+        assert_eq!(m.impacts, [0, 2]);
+        assert_eq!(m.sequences, vec![(Flank::Coast, 2)]);
     }
 }

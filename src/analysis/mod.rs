@@ -1,18 +1,20 @@
 //! Post-processing of simulated responses: spectra, rattle metrics, the closed-form rattle
 //! threshold, parameter sweeps.
 //!
-//! Apart from [`RattleMetrics`], which reads a gear-pair [`Response`](crate::Response),
-//! the functions take plain sample slices, parameters and closures, so they serve any
-//! simulation.
+//! The rattle metrics and the Poincaré sections read a [`GearPair`](crate::GearPair)'s
+//! output; the other functions take plain sample slices, parameters and closures, so they
+//! serve any simulation.
 //!
 //! | item | what it does |
 //! |---|---|
 //! | [`Spectrum`], [`SpectrumAnalyzer`], [`Window`] | one-sided amplitude spectrum of a uniformly sampled real signal, band amplitudes and energies, peaks |
-//! | [`RattleMetrics`] | impacts per flank and per cycle, impact velocities and energies, single-sided sequences, contact-time fractions, rattle index, force RMS |
+//! | [`RattleMetrics`], [`RattleAccumulator`], [`impact_mass`] | impacts per flank and per cycle, impact velocities and energies, single-sided sequences, contact-time fractions, rattle index, force RMS; from a stored response or streamed |
 //! | [`rattle_threshold`] | the excitation amplitude above which the drive flank unloads (rattle onset) |
 //! | [`sweep`], [`Parallelism`] | run a closure over a list of parameter points, sequentially or on a local thread pool |
 //! | [`Grid`], [`linspace`], [`logspace`] | cartesian parameter grids |
 //! | [`poincare_times`] | once-per-period sample times for Poincaré sections and bifurcation diagrams |
+//! | [`poincare_section`], [`poincare_samples`] | a gear pair's DTE (or whole sample) once per excitation period after a transient, streamed |
+//! | [`rattle_metrics`], [`sweep_grid`] | a pair's rattle metrics without keeping its samples; a closure over every point of a [`Grid`] |
 //!
 //! # Examples
 //!
@@ -40,13 +42,15 @@
 
 mod grid;
 mod metrics;
+mod pair_sweep;
 mod rattle;
 mod spectrum;
 mod sweep;
 mod window;
 
 pub use grid::{Grid, linspace, logspace, poincare_times};
-pub use metrics::RattleMetrics;
+pub use metrics::{RattleAccumulator, RattleMetrics, impact_mass};
+pub use pair_sweep::{poincare_samples, poincare_section, rattle_metrics, sweep_grid};
 pub use rattle::rattle_threshold;
 pub use spectrum::{Peak, Spectrum, SpectrumAnalyzer, amplitude_spectrum};
 pub use sweep::{Parallelism, sweep};
