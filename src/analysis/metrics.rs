@@ -1,45 +1,47 @@
 //! Rattle metrics of a simulated response.
 //!
-//! Definitions (all over the samples and impacts at or after a start time `t_from` [s],
-//! so that a transient can be left out; the analysed window runs from the first sample at
-//! or after `t_from` to the last sample, and lasts `T` [s]):
-//!
-//! - **impacts per flank**: the contact onsets ([`Impact`]) the integrator located as
-//!   events, per flank; **per excitation cycle**: divided by the number of excitation
-//!   periods in the window, `f_e T`;
-//! - **impact velocity**: the gap rate `|d delta / dt|` at onset [m/s] (the relative
-//!   approach speed of the flanks along their line of action);
-//! - **impact energy**: `1/2 m v^2` [J] per impact with the mass `m` [kg] that the impact
-//!   has to stop, summed per flank. For a prescribed pinion motion (the paper's idling
-//!   case, eq. 17) the pinion is a motion source, so only the gear's inertia counts,
-//!   `m = J_g / R_gb^2`; for a torque-driven pinion the two free gears meet with the reduced
-//!   mass of the torsional mode, `m = 1 / (R_pb^2 / J_p + R_gb^2 / J_g)`
-//!   ([`GearPair::effective_mass`]). [`impact_mass`] picks the right one; lateral (bearing)
-//!   compliance is ignored in both;
-//! - **single-sided sequences**: maximal runs of consecutive impacts on the same flank
-//!   (the paper's "single-sided impacts", section 3); a new sequence starts when the
-//!   impacting flank changes, which is a double-sided impact (a **side change**);
-//! - **contact-time fraction**: share of the window's samples in which the flank is engaged;
-//! - **rattle index**: RMS of the gear's angular acceleration about its mean [rad/s^2],
-//!   the rattle-severity measure of idle-gear studies (Brancati, Rocca & Russo, J. Sound
-//!   Vib. 303 (2007); Tangasawi, Theodossiades & Rahnejat, J. Sound Vib. 308 (2007)): the
-//!   housing hears the gear's acceleration through the bearings. Without rattle the gear
-//!   follows the pinion rigidly and the index is the kinematic value
-//!   `(R_pb / R_gb) A / sqrt(2)` of a prescribed motion `thetaddot_p = A sin(w t)`;
-//!   impacts raise it above that;
-//! - **force RMS**: RMS of each flank's normal force and of each gear's bearing force [N]
-//!   (the paths into the housing).
-//!
-//! The metrics are computed in one pass: [`RattleAccumulator`] is a
-//! [`ResponseObserver`], so a long run can be reduced to its metrics without keeping its
-//! samples ([`GearPair::simulate_with`]); [`RattleMetrics::new`] replays a stored
-//! [`Response`] through the same accumulator.
+//! See [`RattleMetrics`] for the definitions and their sources.
 
 use crate::{
     Error, Flank, GearPair, Impact, PinionDrive, Response, ResponseObserver, Result, Sample,
 };
 
-/// Rattle metrics of one response; see the [module docs](self) for the definitions.
+/// Rattle metrics of one response.
+///
+/// Definitions (all over the samples and impacts at or after a start time `t_from` \[s\],
+/// so that a transient can be left out; the analysed window runs from the first sample at
+/// or after `t_from` to the last sample, and lasts `T` \[s\]):
+///
+/// - **impacts per flank**: the contact onsets ([`Impact`]) the integrator located as
+///   events, per flank; **per excitation cycle**: divided by the number of excitation
+///   periods in the window, `f_e T`;
+/// - **impact velocity**: the gap rate `|d delta / dt|` at onset [m/s] (the relative
+///   approach speed of the flanks along their line of action);
+/// - **impact energy**: `1/2 m v^2` \[J\] per impact with the mass `m` \[kg\] that the impact
+///   has to stop, summed per flank. For a prescribed pinion motion (the paper's idling
+///   case, eq. 17) the pinion is a motion source, so only the gear's inertia counts,
+///   `m = J_g / R_gb^2`; for a torque-driven pinion the two free gears meet with the reduced
+///   mass of the torsional mode, `m = 1 / (R_pb^2 / J_p + R_gb^2 / J_g)`
+///   ([`GearPair::effective_mass`]). [`impact_mass`] picks the right one; lateral (bearing)
+///   compliance is ignored in both;
+/// - **single-sided sequences**: maximal runs of consecutive impacts on the same flank
+///   (the paper's "single-sided impacts", section 3); a new sequence starts when the
+///   impacting flank changes, which is a double-sided impact (a **side change**);
+/// - **contact-time fraction**: share of the window's samples in which the flank is engaged;
+/// - **rattle index**: RMS of the gear's angular acceleration about its mean [rad/s^2],
+///   the rattle-severity measure of idle-gear studies (Brancati, Rocca & Russo, J. Sound
+///   Vib. 303 (2007); Tangasawi, Theodossiades & Rahnejat, J. Sound Vib. 308 (2007)): the
+///   housing hears the gear's acceleration through the bearings. Without rattle the gear
+///   follows the pinion rigidly and the index is the kinematic value
+///   `(R_pb / R_gb) A / sqrt(2)` of a prescribed motion `thetaddot_p = A sin(w t)`;
+///   impacts raise it above that;
+/// - **force RMS**: RMS of each flank's normal force and of each gear's bearing force \[N\]
+///   (the paths into the housing).
+///
+/// The metrics are computed in one pass: [`RattleAccumulator`] is a
+/// [`ResponseObserver`], so a long run can be reduced to its metrics without keeping its
+/// samples ([`GearPair::simulate_with`]); [`RattleMetrics::new`] replays a stored
+/// [`Response`] through the same accumulator.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RattleMetrics {
     /// Impacts `[drive, coast]`.
@@ -50,7 +52,7 @@ pub struct RattleMetrics {
     pub mean_impact_velocity: [f64; 2],
     /// Largest impact velocity `[drive, coast]` [m/s] (0 without impacts).
     pub max_impact_velocity: [f64; 2],
-    /// Total impact energy `[drive, coast]` [J].
+    /// Total impact energy `[drive, coast]` \[J\].
     pub impact_energy: [f64; 2],
     /// The single-sided sequences in time order: the flank and how many impacts it took.
     pub sequences: Vec<(Flank, usize)>,
@@ -60,21 +62,21 @@ pub struct RattleMetrics {
     pub contact_fraction: [f64; 2],
     /// RMS gear angular acceleration about its mean [rad/s^2].
     pub rattle_index: f64,
-    /// RMS normal force `[drive, coast]` [N].
+    /// RMS normal force `[drive, coast]` \[N\].
     pub mesh_force_rms: [f64; 2],
-    /// RMS bearing force `[pinion, gear]` [N].
+    /// RMS bearing force `[pinion, gear]` \[N\].
     pub bearing_force_rms: [f64; 2],
-    /// Length of the analysed window `T` [s].
+    /// Length of the analysed window `T` \[s\].
     pub duration: f64,
     /// Number of samples in the window.
     pub samples: usize,
 }
 
 impl RattleMetrics {
-    /// Computes the metrics of `response` from `t_from` [s] on.
+    /// Computes the metrics of `response` from `t_from` \[s\] on.
     ///
-    /// `impact_mass` [kg] weighs the impact energies (see [`impact_mass`] for the value
-    /// that fits a pair); `excitation_frequency` [Hz] normalizes the impact counts.
+    /// `impact_mass` \[kg\] weighs the impact energies (see [`impact_mass`] for the value
+    /// that fits a pair); `excitation_frequency` \[Hz\] normalizes the impact counts.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if `impact_mass` or `excitation_frequency` is not finite
@@ -157,7 +159,7 @@ impl RattleMetrics {
         acc.finish()
     }
 
-    /// Computes the metrics of a `response` of `pair` from `t_from` [s] on, with the pair's
+    /// Computes the metrics of a `response` of `pair` from `t_from` \[s\] on, with the pair's
     /// [`impact_mass`] and the excitation frequency of its prescribed pinion motion.
     ///
     /// # Errors
@@ -193,7 +195,7 @@ impl RattleMetrics {
     }
 }
 
-/// The mass [kg] whose relative motion a tooth impact of `pair` stops, for impact energies
+/// The mass \[kg\] whose relative motion a tooth impact of `pair` stops, for impact energies
 /// `1/2 m v^2`: `J_g / R_gb^2` under a prescribed pinion motion (the pinion is a motion
 /// source of unbounded inertia), the torsional reduced mass
 /// [`GearPair::effective_mass`] `= 1 / (R_pb^2 / J_p + R_gb^2 / J_g)` under an applied
@@ -220,7 +222,7 @@ pub fn impact_mass(pair: &GearPair) -> f64 {
     }
 }
 
-/// The excitation frequency of the pair's prescribed pinion motion [Hz].
+/// The excitation frequency of the pair's prescribed pinion motion \[Hz\].
 pub(crate) fn excitation_frequency(pair: &GearPair) -> Result<f64> {
     match pair.drive() {
         PinionDrive::Prescribed(m) => Ok(m.excitation_frequency()),
@@ -273,8 +275,8 @@ pub struct RattleAccumulator {
 }
 
 impl RattleAccumulator {
-    /// An empty accumulator for impact mass `impact_mass` [kg] (see [`impact_mass`]),
-    /// excitation frequency `excitation_frequency` [Hz], counting from `t_from` [s] on.
+    /// An empty accumulator for impact mass `impact_mass` \[kg\] (see [`impact_mass`]),
+    /// excitation frequency `excitation_frequency` \[Hz\], counting from `t_from` \[s\] on.
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if `impact_mass` or `excitation_frequency` is not finite

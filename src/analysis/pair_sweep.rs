@@ -81,7 +81,7 @@ pub fn poincare_samples(
     Ok(keep.points)
 }
 
-/// The dynamic transmission error [m] of [`poincare_samples`]: one value per excitation
+/// The dynamic transmission error \[m\] of [`poincare_samples`]: one value per excitation
 /// period after the transient, the ordinate of a bifurcation diagram of the paper's DTE
 /// (eq. 13).
 ///
@@ -142,7 +142,7 @@ impl ResponseObserver for Section {
     }
 }
 
-/// Simulates `pair` and reduces the run to its [`RattleMetrics`] from `t_from` [s] on,
+/// Simulates `pair` and reduces the run to its [`RattleMetrics`] from `t_from` \[s\] on,
 /// without keeping the samples (the impact mass and excitation frequency of the pair, see
 /// [`RattleAccumulator::for_pair`]).
 ///
