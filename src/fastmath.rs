@@ -7,10 +7,13 @@
 //! better than one ulp there) behind a Cody-Waite reduction by `pi/2`, used for arguments
 //! below `2^19 pi / 2`; larger arguments fall back to the standard library.
 
-use std::f64::consts::FRAC_PI_4;
+// The constants keep the digits fdlibm publishes them with.
+#![allow(clippy::excessive_precision)]
+
+use std::f64::consts::{FRAC_2_PI, FRAC_PI_4};
 
 /// `2 / pi`.
-const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+const INV_PIO2: f64 = FRAC_2_PI;
 /// First 33 bits of `pi / 2`.
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
 /// `pi / 2 - PIO2_1`.
