@@ -60,7 +60,10 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < REDUCE_MAX) {
         return x.sin_cos();
     }
-    let k = (x * INV_PIO2).round();
+    // Round to nearest with the 1.5 * 2^52 trick: `f64::round` is a library call on
+    // targets without SSE4.1.
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let k = (x * INV_PIO2 + MAGIC) - MAGIC;
     let r = (x - k * PIO2_1) - k * PIO2_1T;
     let (s, c) = (kernel_sin(r), kernel_cos(r));
     match (k as i64) & 3 {

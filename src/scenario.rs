@@ -275,13 +275,11 @@ const KEYS: &[(&str, &str)] = &[
     ("gear_mass", "inertia.mass"),
     ("k_double", "mesh.k_double"),
     ("k_single", "mesh.k_single"),
-    ("stiffness", "mesh.k_double"),
     ("damping", "mesh.damping"),
     ("half_backlash", "mesh.backlash"),
     ("smoothing", "mesh.smoothing"),
     ("exponent", "mesh.exponent"),
     ("coefficient", "friction.coefficient"),
-    ("regularization", "friction.regularization"),
     ("velocity", "friction.regularization"),
     ("mean_speed", "drive.mean_speed_rpm"),
     ("accel_amplitude", "drive.accel_amplitude"),
@@ -395,21 +393,9 @@ impl Scenario {
     /// [`Error::Scenario`] naming the key that is missing, unknown or out of range.
     pub fn from_toml(text: &str) -> Result<Self> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| {
-            let section = e
-                .span()
-                .map(|span| section_before(text, span.start))
-                .unwrap_or_default();
             let message = e.message().to_string();
-            let field = message.split('`').nth(1).unwrap_or("").to_string();
-            let key = match (section.is_empty(), field.is_empty()) {
-                (true, true) => "(top level)".to_string(),
-                (true, false) => field,
-                (false, true) => section,
-                (false, false) if field == section => section,
-                (false, false) => format!("{section}.{field}"),
-            };
             Error::Scenario {
-                key,
+                key: key_of_parse_error(text, e.span().map(|s| s.start), &message),
                 reason: message,
             }
         })?;
@@ -543,10 +529,11 @@ impl Scenario {
         builder.build().map_err(in_scenario)
     }
 
-    /// The run settings of this scenario.
+    /// The run settings of this scenario (checked by [`Scenario::validate`], which
+    /// [`Scenario::from_toml`] runs).
     ///
     /// # Errors
-    /// [`Error::Scenario`] for an invalid value in `[run]`.
+    /// None at present; the `Result` leaves room for settings that need checking here.
     pub fn simulation(&self) -> Result<Simulation> {
         let r = &self.run;
         let method = match r.integrator {
@@ -561,6 +548,51 @@ impl Scenario {
             .rtol(r.rtol)
             .atol(r.atol.unwrap_or(1e-12))
             .method(method))
+    }
+}
+
+/// The sections of a scenario file.
+const SECTIONS: [&str; 8] = [
+    "gears",
+    "inertia",
+    "bearings",
+    "mesh",
+    "friction",
+    "drive",
+    "gear_load",
+    "run",
+];
+
+/// The dotted key a TOML parse error is about: the field named by an unknown- or
+/// missing-field message, else the key on the line where the error was found, else the
+/// section.
+fn key_of_parse_error(text: &str, pos: Option<usize>, message: &str) -> String {
+    let pos = pos.unwrap_or(0).min(text.len());
+    let section = section_before(text, pos);
+    let join = |field: &str| {
+        if section.is_empty() || SECTIONS.contains(&field) {
+            field.to_string()
+        } else {
+            format!("{section}.{field}")
+        }
+    };
+    if (message.starts_with("unknown field") || message.starts_with("missing field"))
+        && let Some(field) = message.split('`').nth(1)
+    {
+        return join(field);
+    }
+    let start = text[..pos].rfind('\n').map_or(0, |i| i + 1);
+    let end = text[pos..].find('\n').map_or(text.len(), |i| pos + i);
+    let line = text[start..end].trim();
+    if !line.starts_with('[')
+        && let Some((field, _)) = line.split_once('=')
+    {
+        return join(field.trim());
+    }
+    if section.is_empty() {
+        "(top level)".to_string()
+    } else {
+        section
     }
 }
 

@@ -132,6 +132,12 @@ mod scenario {
         assert_eq!(key_of(&missing), "mesh.k_single");
         let no_section = text.replace("[gear_load]", "[gear_loads]");
         assert!(key_of(&no_section).contains("gear_load"));
+        let bad_variant = text.replace("\"time_varying\"", "\"wobbly\"");
+        assert_eq!(key_of(&bad_variant), "mesh.stiffness_model");
+        let wrong_type = text.replace("k_double = 10.3e8", "k_double = \"stiff\"");
+        assert_eq!(key_of(&wrong_type), "mesh.k_double");
+        let wrong_length = text.replace("teeth = [19, 48]", "teeth = [19]");
+        assert_eq!(key_of(&wrong_length), "gears.teeth");
     }
 
     #[test]
@@ -181,4 +187,68 @@ mod scenario {
             Err(Error::Io { .. })
         ));
     }
+}
+
+/// The last output time lands on the end time even when `t_start + k dt` rounds past it.
+#[test]
+fn the_last_sample_is_at_the_end_time() {
+    let pair = GearPair::table1();
+    for (t0, t1, rate) in [(0.0, 0.7, 20e3), (0.1, 0.3, 20e3), (0.0, 0.01, 10e3)] {
+        let r = pair
+            .simulate(&Simulation::new(t1).t_start(t0).sample_rate(rate))
+            .unwrap();
+        let expected = ((t1 - t0) * rate).round() as usize + 1;
+        assert_eq!(r.len(), expected, "{t0}..{t1} at {rate} Hz");
+        assert_eq!(*r.t.last().unwrap(), t1);
+    }
+    assert!(matches!(
+        pair.simulate(&Simulation::new(1.0).sample_rate(1e300)),
+        Err(Error::InvalidParameter {
+            name: "sample_rate",
+            ..
+        })
+    ));
+}
+
+/// Custom models are checked against the pair: jumps need the pair's mesh period, and a
+/// contact law's boundaries must start at contact onset.
+#[test]
+fn custom_models_inconsistent_with_the_pair_are_rejected() {
+    #[derive(Debug)]
+    struct Jumpy;
+    impl geardyn::MeshStiffness for Jumpy {
+        fn stiffness(&self, _: geardyn::Flank, _: f64) -> f64 {
+            1e9
+        }
+        fn period(&self) -> Option<f64> {
+            Some(1.0)
+        }
+        fn jump_angles(&self, _: geardyn::Flank) -> Vec<f64> {
+            vec![0.5]
+        }
+    }
+    rejects(
+        GearPair::builder().stiffness_model(Jumpy).build(),
+        "stiffness_model",
+    );
+    #[derive(Debug)]
+    struct Late;
+    impl geardyn::ContactLaw for Late {
+        fn half_backlash(&self) -> f64 {
+            1e-5
+        }
+        fn force(&self, _: geardyn::Flank, _: f64, _: f64, _: f64) -> f64 {
+            0.0
+        }
+        fn elastic_force(&self, _: geardyn::Flank, _: f64, _: f64) -> f64 {
+            0.0
+        }
+        fn potential(&self, _: geardyn::Flank, _: f64, _: f64) -> f64 {
+            0.0
+        }
+        fn zone_boundaries(&self) -> &[f64] {
+            &[1e-6]
+        }
+    }
+    rejects(GearPair::builder().contact(Late).build(), "contact");
 }

@@ -240,3 +240,34 @@ fn public_types_are_send_and_sync() {
     check::<geardyn::GearPairBuilder>();
     check::<PinionDrive>();
 }
+
+/// With friction the load shares jump where a tooth pair enters or leaves the contact
+/// path; those pinion angles become stop times even with a constant stiffness.
+#[test]
+fn friction_makes_the_tooth_pair_changes_stop_times() {
+    use geardyn::ode::OdeSystem;
+    let build = |friction| {
+        GearPair::builder()
+            .mean_stiffness(10.3e8, 6.2e8)
+            .friction(friction)
+            .build()
+            .unwrap()
+    };
+    let mut none = Vec::new();
+    build(CoulombFriction::none()).stop_times(0.0, 0.01, &mut none);
+    assert!(none.is_empty());
+    let pair = build(CoulombFriction::paper());
+    let mut stops = Vec::new();
+    pair.stop_times(0.0, 0.01, &mut stops);
+    // 1000 rpm: a mesh period of 3.16 ms, four zone changes (two per flank) in each.
+    assert!(stops.len() >= 12, "{} stops", stops.len());
+    let motion = PrescribedMotion::paper();
+    let geo = pair.geometry();
+    for t in stops {
+        let zone = |flank, t: f64| geo.contact_zone(geo.flank_angle(flank, motion.angle(t)));
+        let changes = Flank::BOTH
+            .iter()
+            .any(|&f| zone(f, t - 1e-9) != zone(f, t + 1e-9));
+        assert!(changes, "no zone change at t = {t}");
+    }
+}

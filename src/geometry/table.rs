@@ -16,7 +16,16 @@ const COVER_TOL: f64 = 1e-9;
 /// 0 are folded back into the interval.
 #[inline]
 pub(crate) fn cycle_phase(angle: f64, period: f64) -> f64 {
-    let r = angle - period * (angle / period).floor();
+    let q = angle / period;
+    // floor(q) through a truncating conversion (one instruction; `f64::floor` is a library
+    // call on targets without SSE4.1), for the |q| < 2^62 of any simulation.
+    let k = if q.abs() < 4.6e18 {
+        let t = q as i64 as f64;
+        if t > q { t - 1.0 } else { t }
+    } else {
+        q.floor()
+    };
+    let r = angle - period * k;
     if r >= period {
         r - period
     } else if r < 0.0 {

@@ -4,10 +4,11 @@ use std::sync::Arc;
 
 use super::kinds::{Contact, Stiffness};
 use super::model::GearPair;
+use crate::geometry::cycle_phase;
 use crate::{
     ConstantStiffness, ContactLaw, CoulombFriction, DionContact, Error, Flank, GearGeometry,
     LinearRamp, LoadSharing, MeshStiffness, PinionDrive, PrescribedMotion, RectangularStiffness,
-    Result,
+    Result, SlidingSign,
 };
 
 /// Which mesh stiffness model the builder puts in the pair.
@@ -206,7 +207,10 @@ impl GearPairBuilder {
     /// # Errors
     /// [`Error::InvalidParameter`] naming the first invalid field: non-positive or
     /// non-finite inertias, masses or bearing stiffnesses; negative or non-finite damping;
-    /// a non-finite drag torque; and every error of the stiffness model's constructor.
+    /// a non-finite drag torque; every error of the stiffness model's constructor; a
+    /// stiffness model with jump angles whose period is not the pair's mesh angle or whose
+    /// jump angles fall outside one period; a contact law whose zone boundaries do not
+    /// start at 0 or are not strictly increasing.
     pub fn build(self) -> Result<GearPair> {
         let positive = |name: &'static str, v: f64| -> Result<()> {
             if v > 0.0 && v.is_finite() {
@@ -267,12 +271,63 @@ impl GearPairBuilder {
         ];
         let rpb = geometry.pinion_base_radius();
         let rgb = geometry.gear_base_radius();
-        let jumps = [
+        let period = geometry.mesh_angle();
+        let mut jumps = [
             stiffness.jump_angles(Flank::Drive),
             stiffness.jump_angles(Flank::Coast),
         ];
-        let boundaries = self.contact.zone_boundaries().to_vec();
+        if jumps.iter().any(|j| !j.is_empty()) {
+            match stiffness.period() {
+                Some(p) if (p - period).abs() <= 1e-9 * period => {}
+                other => {
+                    return Err(Error::invalid(
+                        "stiffness_model",
+                        other.unwrap_or(f64::NAN),
+                        format!(
+                            "a model with jump angles must have the pair's mesh angle \
+                             {period} rad as its period"
+                        ),
+                    ));
+                }
+            }
+        }
+        if let Some(&bad) = jumps.iter().flatten().find(|&&a| !(a >= 0.0 && a < period)) {
+            return Err(Error::invalid(
+                "stiffness_model",
+                bad,
+                format!("jump angles must lie in [0, {period}) rad"),
+            ));
+        }
         let has_friction = self.friction.coefficient() > 0.0;
+        if has_friction {
+            // Friction changes form where a tooth pair enters or leaves the contact path
+            // (the load shares jump) and, with the paper's positional sign, where a pair
+            // passes the pitch point: known pinion angles, so stop there too.
+            let dz = geometry.double_contact_angle();
+            let pc = geometry.coast_phase();
+            jumps[0].extend([0.0, dz]);
+            jumps[1].extend([cycle_phase(pc, period), cycle_phase(pc - dz, period)]);
+            if matches!(self.friction.sliding_sign(), SlidingSign::Positional) {
+                let pitch = geometry.pitch_point_from_start() / geometry.pinion_base_radius();
+                jumps[0].push(cycle_phase(pitch, period));
+                jumps[1].push(cycle_phase(pc - pitch, period));
+            }
+        }
+        for j in &mut jumps {
+            j.sort_by(f64::total_cmp);
+            j.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * period);
+        }
+        let boundaries = self.contact.zone_boundaries().to_vec();
+        let ordered = boundaries.windows(2).all(|w| w[0] < w[1]);
+        if boundaries.first() != Some(&0.0) || !ordered || boundaries.iter().any(|b| !b.is_finite())
+        {
+            return Err(Error::invalid(
+                "contact",
+                boundaries.first().copied().unwrap_or(f64::NAN),
+                "the contact law's zone boundaries must start at 0 (contact onset), be \
+                 finite and strictly increasing",
+            ));
+        }
         Ok(GearPair {
             geometry,
             stiffness,
@@ -291,6 +346,7 @@ impl GearPairBuilder {
             gradient,
             boundaries,
             jumps,
+            period,
             has_friction,
         })
     }

@@ -200,8 +200,10 @@ impl PrescribedMotion {
 
     /// Solves `theta_p(t) = target` on `[a, b]`, where `theta_p` is monotonic.
     fn bisect(&self, target: f64, mut a: f64, mut b: f64, rising: bool) -> Option<f64> {
+        // The right-hand side's own evaluation of the angle, so both agree on the side of
+        // the jump at the stop time.
         let f = |t: f64| {
-            let d = self.angle(t) - target;
+            let d = self.kinematics(t).0 - target;
             if rising { d } else { -d }
         };
         let (fa, fb) = (f(a), f(b));

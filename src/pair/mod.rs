@@ -12,4 +12,4 @@ pub use builder::{GearPairBuilder, StiffnessChoice};
 pub use drive::{PinionDrive, PrescribedMotion, TorqueFn};
 pub use model::{Coordinates, Energy, GearPair, MeshForce, coord};
 pub use response::{CSV_HEADER, ContactState, Impact, Response, Sample};
-pub use simulate::{ResponseObserver, RunSummary, Simulation};
+pub use simulate::{MAX_SAMPLES, ResponseObserver, RunSummary, Simulation};

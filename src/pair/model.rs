@@ -112,7 +112,11 @@ pub struct GearPair {
     pub(crate) rgb: f64,
     pub(crate) gradient: [[f64; 6]; 2],
     pub(crate) boundaries: Vec<f64>,
+    /// Pinion angles in `[0, period)` at which each flank's force law jumps: the stiffness
+    /// model's jumps, and with friction the entry and exit of tooth pairs.
     pub(crate) jumps: [Vec<f64>; 2],
+    /// The mesh angle `theta_m` [rad], the period of `jumps`.
+    pub(crate) period: f64,
     pub(crate) has_friction: bool,
 }
 
@@ -321,19 +325,33 @@ impl GearPair {
                 force[j] -= n * g[j];
             }
             if self.has_friction && n != 0.0 {
-                let angle = self.geometry.flank_angle(flank, theta_p);
-                self.friction.add_generalized_force(
-                    &self.geometry,
-                    self.sharing.as_ref(),
-                    flank,
-                    angle,
-                    n,
-                    qdot,
-                    force,
-                );
+                self.add_friction(flank, theta_p, n, qdot, force);
             }
         }
         (normal, k)
+    }
+
+    /// Tooth friction of one flank added into `force`. Kept out of line so that the
+    /// frictionless right-hand side does not carry its set-up.
+    #[inline(never)]
+    fn add_friction(
+        &self,
+        flank: Flank,
+        theta_p: f64,
+        n: f64,
+        qdot: &[f64; 6],
+        force: &mut [f64; 6],
+    ) {
+        let angle = self.geometry.flank_angle(flank, theta_p);
+        self.friction.add_generalized_force(
+            &self.geometry,
+            self.sharing.as_ref(),
+            flank,
+            angle,
+            n,
+            qdot,
+            force,
+        );
     }
 
     /// Contact and friction forces of the mesh at absolute coordinates `q`, `qdot`.
@@ -432,16 +450,25 @@ impl GearPair {
     }
 
     /// The signed gaps `[delta_d, delta_c]` \[m\] of the state; `delta_d` is the DTE.
+    ///
+    /// # Panics
+    /// If `y` is shorter than the state ([`OdeSystem::dim`]).
     pub fn gaps(&self, y: &[f64]) -> [f64; 2] {
         self.gaps_from_state(y).0
     }
 
     /// The gap rates `[ddelta_d/dt, ddelta_c/dt]` \[m/s\] of the state.
+    ///
+    /// # Panics
+    /// If `y` is shorter than the state ([`OdeSystem::dim`]).
     pub fn gap_rates(&self, y: &[f64]) -> [f64; 2] {
         self.gaps_from_state(y).1
     }
 
     /// The mesh forces (normal forces, stiffnesses, generalized force) of the state.
+    ///
+    /// # Panics
+    /// If `y` is shorter than the state ([`OdeSystem::dim`]).
     pub fn mesh_state(&self, t: f64, y: &[f64]) -> MeshForce {
         let c = self.coordinates(t, y);
         let (gap, rate) = self.gaps_from_state(y);
@@ -458,6 +485,9 @@ impl GearPair {
     /// The torque on the pinion \[N m\]: under prescribed motion the torque needed to drive
     /// it, `J_p thetaddot_p - Q_thetap` (mesh contact and friction); under an applied torque
     /// the applied `T_p(t)`.
+    ///
+    /// # Panics
+    /// If `y` is shorter than the state ([`OdeSystem::dim`]).
     pub fn drive_torque(&self, t: f64, y: &[f64]) -> f64 {
         match &self.drive {
             PinionDrive::Prescribed(m) => {
@@ -470,6 +500,9 @@ impl GearPair {
 
     /// The mechanical energy of the state: kinetic, bearings and each flank's contact
     /// potential (at the flank's current stiffness).
+    ///
+    /// # Panics
+    /// If `y` is shorter than the state ([`OdeSystem::dim`]).
     pub fn energy(&self, t: f64, y: &[f64]) -> Energy {
         let c = self.coordinates(t, y);
         let m = self.mass_matrix();
@@ -542,7 +575,10 @@ impl OdeSystem<f64> for GearPair {
             PinionDrive::Torque(tp) => (force[0] + tp(t)) / self.inertia[0],
         };
         let (dp, dv) = dydt.split_at_mut(n);
-        dp.copy_from_slice(&y[n..2 * n]);
+        dp[..5].copy_from_slice(&v);
+        if n == 6 {
+            dp[5] = y[11];
+        }
         dv[0] = self.rgb * alpha_g - self.rpb * alpha_p;
         dv[1] = force[2] / self.mass[0];
         dv[2] = force[3] / self.mass[1];
@@ -572,7 +608,7 @@ impl OdeSystem<f64> for GearPair {
         }
         if let PinionDrive::Torque(_) = self.drive {
             let theta_p = self.pinion(t, y).0;
-            let period = self.stiffness.period().unwrap_or(1.0);
+            let period = self.period;
             let mut i = 2 * nb;
             for jumps in &self.jumps {
                 for &phase in jumps {
@@ -588,10 +624,10 @@ impl OdeSystem<f64> for GearPair {
     }
 
     fn stop_times(&self, t0: f64, t_end: f64, out: &mut Vec<f64>) {
-        if let (PinionDrive::Prescribed(m), Some(period)) = (&self.drive, self.stiffness.period()) {
+        if let PinionDrive::Prescribed(m) = &self.drive {
             for jumps in &self.jumps {
                 for &phase in jumps {
-                    m.crossing_times(phase, period, t0, t_end, out);
+                    m.crossing_times(phase, self.period, t0, t_end, out);
                 }
             }
         }

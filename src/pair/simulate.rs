@@ -5,6 +5,9 @@ use crate::{
     ContactLaw, ContactState, Error, Flank, GearPair, Impact, PinionDrive, Response, Result, Sample,
 };
 
+/// Most output samples one run may produce (`(t_end - t_start) * sample_rate`).
+pub const MAX_SAMPLES: f64 = 1e9;
+
 /// Settings of one simulation run.
 ///
 /// Defaults: start at `t = 0`, Dormand-Prince 5(4) ([`Method::Dopri5`], the method of
@@ -91,7 +94,8 @@ impl Simulation {
         self
     }
     /// Whether to locate the contact-zone boundaries as events (default `true`). Without
-    /// them the run is slightly cheaper but records no impacts.
+    /// them the run is slightly cheaper but records no impacts, and steps may straddle the
+    /// start and end of contact. Stiffness and friction jumps are honoured either way.
     pub fn contact_events(mut self, on: bool) -> Self {
         self.contact_events = on;
         self
@@ -131,6 +135,16 @@ impl Simulation {
                 "sample_rate",
                 self.sample_rate,
                 "must be finite and positive",
+            ));
+        }
+        let samples = (self.t_end - self.t_start) * self.sample_rate;
+        if !(samples <= MAX_SAMPLES) {
+            return Err(Error::invalid(
+                "sample_rate",
+                self.sample_rate,
+                format!(
+                    "gives {samples:e} samples over the run; at most {MAX_SAMPLES:e} are allowed"
+                ),
             ));
         }
         if let Some(y0) = &self.initial_state {
@@ -183,18 +197,35 @@ pub struct RunSummary {
     pub final_state: Vec<f64>,
 }
 
-/// The pair without its contact events (stop times kept).
-struct WithoutEvents<'a>(&'a GearPair);
+/// The pair without its contact events; stop times and, under an applied pinion torque,
+/// the events of the stiffness and friction jumps are kept.
+struct WithoutEvents<'a> {
+    pair: &'a GearPair,
+    /// Number of contact events, which come first in the pair's event list.
+    skip: usize,
+    all: std::cell::RefCell<Vec<f64>>,
+}
 
 impl OdeSystem<f64> for WithoutEvents<'_> {
     fn dim(&self) -> usize {
-        self.0.dim()
+        self.pair.dim()
     }
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        self.0.rhs(t, y, dydt)
+        self.pair.rhs(t, y, dydt)
+    }
+    fn event_count(&self) -> usize {
+        self.pair.event_count() - self.skip
+    }
+    fn events(&self, t: f64, y: &[f64], g: &mut [f64]) {
+        let mut all = self.all.borrow_mut();
+        self.pair.events(t, y, &mut all);
+        g.copy_from_slice(&all[self.skip..]);
+    }
+    fn event_direction(&self, index: usize) -> Direction {
+        self.pair.event_direction(index + self.skip)
     }
     fn stop_times(&self, t0: f64, t_end: f64, out: &mut Vec<f64>) {
-        self.0.stop_times(t0, t_end, out)
+        self.pair.stop_times(t0, t_end, out)
     }
 }
 
@@ -203,6 +234,7 @@ struct Recorder<'a, O: ResponseObserver + ?Sized> {
     pair: &'a GearPair,
     out: &'a mut O,
     t_start: f64,
+    t_end: f64,
     dt: f64,
     next: usize,
     last: usize,
@@ -210,8 +242,10 @@ struct Recorder<'a, O: ResponseObserver + ?Sized> {
 }
 
 impl<O: ResponseObserver + ?Sized> Recorder<'_, O> {
+    /// Output time `k`; the last one is clamped to the end time, which the rounding of
+    /// `t_start + k dt` could otherwise put just past the final step.
     fn time(&self, k: usize) -> f64 {
-        self.t_start + k as f64 * self.dt
+        (self.t_start + k as f64 * self.dt).min(self.t_end)
     }
 }
 
@@ -249,6 +283,9 @@ impl<O: ResponseObserver + ?Sized> Observer<f64> for Recorder<'_, O> {
 
 impl GearPair {
     /// Everything recorded at one instant, from the state `y` at time `t`.
+    ///
+    /// # Panics
+    /// If `y` is shorter than the state ([`OdeSystem::dim`]).
     pub fn sample(&self, t: f64, y: &[f64]) -> Sample {
         let c = self.coordinates(t, y);
         let (gap, rate) = self.gaps_from_state(y);
@@ -343,6 +380,7 @@ impl GearPair {
             pair: self,
             out: observer,
             t_start: sim.t_start,
+            t_end: sim.t_end,
             dt,
             next: 1,
             last,
@@ -358,13 +396,12 @@ impl GearPair {
         let solution = if sim.contact_events {
             solver.solve(self, sim.t_start, &y0, sim.t_end, &mut recorder)?
         } else {
-            solver.solve(
-                &WithoutEvents(self),
-                sim.t_start,
-                &y0,
-                sim.t_end,
-                &mut recorder,
-            )?
+            let system = WithoutEvents {
+                pair: self,
+                skip: 2 * self.event_boundaries().len(),
+                all: std::cell::RefCell::new(vec![0.0; self.event_count()]),
+            };
+            solver.solve(&system, sim.t_start, &y0, sim.t_end, &mut recorder)?
         };
         Ok(RunSummary {
             stats: solution.stats,
