@@ -87,6 +87,33 @@ pub(crate) fn haversin(x: f64) -> f64 {
     s * s
 }
 
+/// `cbrt(x)` with a single division, issued first so that it overlaps the estimate: musl's
+/// 5-bit exponent estimate and 23-bit polynomial (with `t^3 / x` taken as `t^3 (1 / x)`),
+/// then two Newton steps `t -= (t^3 - x) t (1 / x) / 3`, whose derivative `t / x ~ 1 / t^2`
+/// is exact to the estimate's accuracy. The divisions of the library routine sit on one
+/// dependency chain and dominate the contact force's cost. Zero, subnormal, negative and
+/// non-finite arguments go to the standard library.
+#[inline]
+pub(crate) fn cbrt(x: f64) -> f64 {
+    if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
+        return x.cbrt();
+    }
+    const B1: u64 = 715_094_163; // (1023 - 1023/3 - 0.03306235651) * 2^20
+    const P0: f64 = 1.875_951_824_271_770_096_43;
+    const P1: f64 = -1.884_979_795_433_771_698_75;
+    const P2: f64 = 1.621_429_720_105_354_466_140;
+    const P3: f64 = -0.758_397_934_778_766_047_437;
+    const P4: f64 = 0.145_996_192_886_612_446_982;
+    let inv = 1.0 / x;
+    let mut t = f64::from_bits(((x.to_bits() >> 32) / 3 + B1) << 32);
+    let r = (t * t) * (t * inv);
+    t *= (P0 + r * (P1 + r * P2)) + ((r * r) * r) * (P3 + r * P4);
+    for _ in 0..2 {
+        t -= (t * t * t - x) * (t * inv) * (1.0 / 3.0);
+    }
+    t
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,6 +144,27 @@ mod tests {
         assert!(worst <= 2.0, "worst {worst} ulps");
         assert_eq!(sin_cos(1e7), 1e7f64.sin_cos());
         assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    /// Within two ulps of the standard library over twenty decades, increasing, and the
+    /// standard library's answer for the special cases.
+    #[test]
+    fn cbrt_matches_std() {
+        let mut x = 1e-12f64;
+        let mut last = 0.0;
+        let mut worst = 0.0f64;
+        while x < 1e8 {
+            let (a, b) = (cbrt(x), x.cbrt());
+            worst = worst.max(ulps(a, b));
+            assert!(a >= last, "not increasing at {x}");
+            last = a;
+            x *= 1.000_73;
+        }
+        assert!(worst <= 2.0, "worst {worst} ulps");
+        for x in [0.0, -8.0, 1e-310, f64::INFINITY, f64::NAN] {
+            let (a, b) = (cbrt(x), x.cbrt());
+            assert!(a == b || (a.is_nan() && b.is_nan()), "x = {x}");
+        }
     }
 
     #[test]

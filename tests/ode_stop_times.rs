@@ -135,3 +135,41 @@ fn user_stop_times_merge_with_the_systems() {
         assert!(ends.0.windows(2).all(|w| w[1] > w[0]));
     }
 }
+
+/// A right-hand side that switches a few ulps away from the time it announces (as a system
+/// does that computes its switch from its own state): at a tight tolerance the step must
+/// still land on the stop time instead of shrinking onto the real switch until the step
+/// size underflows.
+struct Displaced {
+    /// The switch happens `offset_ulps` ulps of `t` before (negative: after) the stop time.
+    offset_ulps: f64,
+}
+
+impl OdeSystem for Displaced {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, _y: &[f64], f: &mut [f64]) {
+        let switch = 0.3 - self.offset_ulps * 0.3 * f64::EPSILON;
+        f[0] = if t < switch { 1.0 } else { -2.0 };
+    }
+    fn stop_times(&self, _t0: f64, _t_end: f64, out: &mut Vec<f64>) {
+        out.push(0.3);
+    }
+}
+
+#[test]
+fn a_switch_a_few_ulps_from_its_stop_time_is_still_handled() {
+    for offset_ulps in [-10.0, -3.0, 3.0, 10.0] {
+        for method in [Method::Dopri5, Method::Dop853] {
+            let solution = Solver::new(method)
+                .rtol(1e-13)
+                .atol(1e-16)
+                .solve(&Displaced { offset_ulps }, 0.0, &[0.0], 0.5, &mut ())
+                .unwrap_or_else(|e| panic!("{method:?}, offset {offset_ulps}: {e}"));
+            // y = t up to the switch, then decreasing at 2: y(0.5) = 0.3 - 0.4.
+            assert_abs_diff_eq!(solution.y[0], -0.1, epsilon = 1e-12);
+            assert!(solution.stats.rejected <= 4, "{:?}", solution.stats);
+        }
+    }
+}

@@ -86,7 +86,7 @@ impl Power {
     fn eval(self, u: f64) -> f64 {
         match self {
             Power::One => u,
-            Power::FourThirds => u * u.cbrt(),
+            Power::FourThirds => u * crate::fastmath::cbrt(u),
             Power::ThreeHalves => u * u.sqrt(),
             Power::General(e) => u.powf(e),
         }

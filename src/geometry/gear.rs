@@ -1,7 +1,7 @@
 //! The involute spur gear pair.
 
 use super::flank::{ContactPairs, ContactZone, Flank};
-use super::table::cycle_phase;
+use super::table::cycle_phase_inv;
 use crate::{Error, Result};
 use std::f64::consts::PI;
 
@@ -45,6 +45,8 @@ pub struct GearGeometry {
     contact_ratio: f64,
     pitch_point: f64,
     mesh_angle: f64,
+    /// `1 / theta_m`, for the phase reduction on the hot path.
+    inv_mesh_angle: f64,
     double_contact_angle: f64,
     theta_0: f64,
     coast_phase: f64,
@@ -178,6 +180,7 @@ impl GearGeometry {
             contact_ratio: sigma,
             pitch_point: rpp * sin_a,
             mesh_angle,
+            inv_mesh_angle: 1.0 / mesh_angle,
             double_contact_angle: (sigma - 1.0) * mesh_angle,
             theta_0,
             coast_phase: PI / zp + 2.0 * pressure_angle.tan() - 2.0 * theta_0,
@@ -358,7 +361,9 @@ impl GearGeometry {
     /// `theta_f mod theta_m < (sigma - 1) theta_m`, single otherwise.
     #[inline]
     pub fn contact_zone(&self, flank_angle: f64) -> ContactZone {
-        if cycle_phase(flank_angle, self.mesh_angle) < self.double_contact_angle {
+        if cycle_phase_inv(flank_angle, self.mesh_angle, self.inv_mesh_angle)
+            < self.double_contact_angle
+        {
             ContactZone::Double
         } else {
             ContactZone::Single
@@ -383,7 +388,7 @@ impl GearGeometry {
     /// ```
     #[inline]
     pub fn contact_pairs(&self, flank_angle: f64) -> ContactPairs {
-        let r = cycle_phase(flank_angle, self.mesh_angle);
+        let r = cycle_phase_inv(flank_angle, self.mesh_angle, self.inv_mesh_angle);
         let d_new = r * self.pinion_base_radius;
         let newest = self.start_of_contact + d_new;
         let older = (r < self.double_contact_angle).then_some(newest + self.base_pitch);

@@ -16,7 +16,14 @@ const COVER_TOL: f64 = 1e-9;
 /// 0 are folded back into the interval.
 #[inline]
 pub(crate) fn cycle_phase(angle: f64, period: f64) -> f64 {
-    let q = angle / period;
+    cycle_phase_inv(angle, period, 1.0 / period)
+}
+
+/// [`cycle_phase`] with the reciprocal of the period precomputed, for the hot path (a
+/// multiplication instead of a division; the folding below absorbs the extra rounding).
+#[inline]
+pub(crate) fn cycle_phase_inv(angle: f64, period: f64, inv_period: f64) -> f64 {
+    let q = angle * inv_period;
     // floor(q) through a truncating conversion (one instruction; `f64::floor` is a library
     // call on targets without SSE4.1), for the |q| < 2^62 of any simulation.
     let k = if q.abs() < 4.6e18 {

@@ -173,14 +173,23 @@ fn f64_of<T: Float>(x: T) -> f64 {
     x.to_f64().unwrap_or(f64::NAN)
 }
 
-/// The float just below `t` (a little more for subnormal spacing).
+/// How far from a stop time, in units of `eps |t|`, the right-hand side is sampled on
+/// either side of it. A system computes its switch from its own state (a pinion angle
+/// reduced modulo a mesh period, say) and its announced stop time from a separate
+/// calculation; the two agree only to a few ulps. Sampling one ulp away put the last stage
+/// of the step onto the wrong side whenever they disagreed by more, and the step size then
+/// collapsed onto the switch until `StepSizeTooSmall`. The margin is still far below any
+/// tolerance (1.4e-14 relative).
+const STOP_MARGIN: f64 = 64.0;
+
+/// A time just below the stop time `t`, by [`STOP_MARGIN`] ulps.
 fn left_of<T: Float>(t: T) -> T {
-    t - t.abs().max(T::min_positive_value()) * T::epsilon()
+    t - t.abs().max(T::min_positive_value()) * T::epsilon() * cst(STOP_MARGIN)
 }
 
-/// The float just above `t`.
+/// A time just above the stop time `t`, by [`STOP_MARGIN`] ulps.
 fn right_of<T: Float>(t: T) -> T {
-    t + t.abs().max(T::min_positive_value()) * T::epsilon()
+    t + t.abs().max(T::min_positive_value()) * T::epsilon() * cst(STOP_MARGIN)
 }
 
 /// Evaluates the event functions on the dense output of the step `(t, y, h)` at `tau`,
@@ -620,7 +629,8 @@ impl<T: Float> Solver<T> {
             };
             let mut t_new = if landing { target } else { t + h_try };
             let t_c1 = if landing && at_stop {
-                left_of(target)
+                // Never before the middle of a step that is itself tiny.
+                left_of(target).max(t + cst::<T>(0.5) * h_try)
             } else {
                 t_new
             };

@@ -117,13 +117,24 @@ impl<T: Float, M: Scheme> Engine<T, M> {
             o[3] = a3;
             i += 4;
         }
-        while i < n {
+        if i + 2 <= n {
+            let (mut a0, mut a1) = (zero, zero);
+            for &(j, c) in row {
+                let c = cst::<T>(c);
+                let kj = &k[j * n + i..j * n + i + 2];
+                a0 = a0 + c * kj[0];
+                a1 = a1 + c * kj[1];
+            }
+            out[i] = a0;
+            out[i + 1] = a1;
+            i += 2;
+        }
+        if i < n {
             let mut acc = zero;
             for &(j, c) in row {
                 acc = acc + cst::<T>(c) * k[j * n + i];
             }
             out[i] = acc;
-            i += 1;
         }
     }
 

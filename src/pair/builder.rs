@@ -347,6 +347,9 @@ impl GearPairBuilder {
             boundaries,
             jumps,
             period,
+            inv_inertia: [1.0 / self.inertia[0], 1.0 / self.inertia[1]],
+            inv_mass: [1.0 / self.mass[0], 1.0 / self.mass[1]],
+            inv_rgb: 1.0 / rgb,
             has_friction,
         })
     }

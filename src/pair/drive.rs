@@ -201,27 +201,63 @@ impl PrescribedMotion {
     /// Solves `theta_p(t) = target` on `[a, b]`, where `theta_p` is monotonic.
     fn bisect(&self, target: f64, mut a: f64, mut b: f64, rising: bool) -> Option<f64> {
         // The right-hand side's own evaluation of the angle, so both agree on the side of
-        // the jump at the stop time.
+        // the jump at the stop time. `f` rises through the root on [a, b].
+        let sign = if rising { 1.0 } else { -1.0 };
         let f = |t: f64| {
-            let d = self.kinematics(t).0 - target;
-            if rising { d } else { -d }
+            let (angle, speed, _) = self.kinematics(t);
+            (sign * (angle - target), sign * speed)
         };
-        let (fa, fb) = (f(a), f(b));
+        let (fa, fb) = (f(a).0, f(b).0);
         if fa > 0.0 || fb < 0.0 {
             return None;
         }
-        for _ in 0..200 {
-            let m = 0.5 * (a + b);
-            if m <= a || m >= b {
+        // Safeguarded Newton: a Newton step when it stays inside the bracket, else
+        // bisection; a handful of iterations instead of fifty bisections.
+        let mut t = if fb > fa {
+            a + (b - a) * (-fa / (fb - fa))
+        } else {
+            0.5 * (a + b)
+        };
+        for _ in 0..100 {
+            let (ft, dt) = f(t);
+            if ft < 0.0 {
+                a = t;
+            } else {
+                b = t;
+            }
+            let newton = t - ft / dt;
+            let next = if dt > 0.0 && newton > a && newton < b {
+                newton
+            } else {
+                0.5 * (a + b)
+            };
+            if next == t || next <= a || next >= b {
                 break;
             }
-            if f(m) < 0.0 {
-                a = m;
+            t = next;
+        }
+        // The first representable time at or past the crossing.
+        let mut t = b;
+        for _ in 0..8 {
+            let before = prev_float(t);
+            if before > a && f(before).0 >= 0.0 {
+                t = before;
             } else {
-                b = m;
+                break;
             }
         }
-        Some(0.5 * (a + b))
+        Some(t)
+    }
+}
+
+/// The largest `f64` below `x` (for finite, non-zero `x`).
+fn prev_float(x: f64) -> f64 {
+    if x > 0.0 {
+        f64::from_bits(x.to_bits() - 1)
+    } else if x < 0.0 {
+        f64::from_bits(x.to_bits() + 1)
+    } else {
+        -f64::from_bits(1)
     }
 }
 

@@ -117,6 +117,11 @@ pub struct GearPair {
     pub(crate) jumps: [Vec<f64>; 2],
     /// The mesh angle `theta_m` [rad], the period of `jumps`.
     pub(crate) period: f64,
+    /// `[1 / J_p, 1 / J_g]`, `[1 / m_p, 1 / m_g]` and `1 / R_gb`: multiplications instead
+    /// of divisions on the hot path.
+    pub(crate) inv_inertia: [f64; 2],
+    pub(crate) inv_mass: [f64; 2],
+    pub(crate) inv_rgb: f64,
     pub(crate) has_friction: bool,
 }
 
@@ -555,7 +560,7 @@ impl OdeSystem<f64> for GearPair {
             PinionDrive::Prescribed(m) => m.kinematics(t),
             PinionDrive::Torque(_) => (y[5], y[11], 0.0),
         };
-        let omega_g = (v[0] + self.rpb * omega_p) / self.rgb;
+        let omega_g = (v[0] + self.rpb * omega_p) * self.inv_rgb;
         let qdot = [omega_p, omega_g, v[1], v[2], v[3], v[4]];
         let mut gap = [0.0; 2];
         let mut rate = [0.0; 2];
@@ -569,10 +574,10 @@ impl OdeSystem<f64> for GearPair {
         let lateral = [p[1], p[2], p[3], p[4]];
         self.add_supports(&lateral, &qdot, &mut force);
 
-        let alpha_g = force[1] / self.inertia[1];
+        let alpha_g = force[1] * self.inv_inertia[1];
         let alpha_p = match &self.drive {
             PinionDrive::Prescribed(_) => alpha_p,
-            PinionDrive::Torque(tp) => (force[0] + tp(t)) / self.inertia[0],
+            PinionDrive::Torque(tp) => (force[0] + tp(t)) * self.inv_inertia[0],
         };
         let (dp, dv) = dydt.split_at_mut(n);
         dp[..5].copy_from_slice(&v);
@@ -580,10 +585,10 @@ impl OdeSystem<f64> for GearPair {
             dp[5] = y[11];
         }
         dv[0] = self.rgb * alpha_g - self.rpb * alpha_p;
-        dv[1] = force[2] / self.mass[0];
-        dv[2] = force[3] / self.mass[1];
-        dv[3] = force[4] / self.mass[0];
-        dv[4] = force[5] / self.mass[1];
+        dv[1] = force[2] * self.inv_mass[0];
+        dv[2] = force[3] * self.inv_mass[1];
+        dv[3] = force[4] * self.inv_mass[0];
+        dv[4] = force[5] * self.inv_mass[1];
         if n == 6 {
             dv[5] = alpha_p;
         }
