@@ -64,21 +64,27 @@ fn rattling_state(pair: &GearPair) -> Vec<f64> {
     y0
 }
 
-#[test]
-fn energy_is_conserved_without_damping_over_many_impacts() {
-    let pair = free_pair(false);
-    let y0 = rattling_state(&pair);
-    let e0 = pair.energy(0.0, &y0).total();
+/// Integrates the free pair for 20 ms from the rattling state at tight tolerances and
+/// returns the initial energy with the log.
+fn energy_run(pair: &GearPair) -> (f64, EnergyLog<'_>) {
+    let y0 = rattling_state(pair);
     let mut log = EnergyLog {
-        pair: &pair,
+        pair,
         energy: Vec::new(),
         onsets: 0,
     };
     Solver::new(Method::Dopri5)
         .rtol(1e-10)
         .atol(1e-15)
-        .solve(&pair, 0.0, &y0, 0.02, &mut log)
+        .solve(pair, 0.0, &y0, 0.02, &mut log)
         .unwrap();
+    (pair.energy(0.0, &y0).total(), log)
+}
+
+#[test]
+fn energy_is_conserved_without_damping_over_many_impacts() {
+    let pair = free_pair(false);
+    let (e0, log) = energy_run(&pair);
     assert!(log.onsets >= 10, "only {} impacts", log.onsets);
     let drift = log
         .energy
@@ -91,18 +97,7 @@ fn energy_is_conserved_without_damping_over_many_impacts() {
 #[test]
 fn energy_never_increases_with_damping() {
     let pair = free_pair(true);
-    let y0 = rattling_state(&pair);
-    let e0 = pair.energy(0.0, &y0).total();
-    let mut log = EnergyLog {
-        pair: &pair,
-        energy: Vec::new(),
-        onsets: 0,
-    };
-    Solver::new(Method::Dopri5)
-        .rtol(1e-10)
-        .atol(1e-15)
-        .solve(&pair, 0.0, &y0, 0.02, &mut log)
-        .unwrap();
+    let (e0, log) = energy_run(&pair);
     assert!(log.onsets >= 2, "only {} impacts", log.onsets);
     for w in log.energy.windows(2) {
         assert!(

@@ -31,23 +31,17 @@ pub trait LoadSharing: Send + Sync + std::fmt::Debug {
     fn shares(&self, geometry: &GearGeometry, pairs: &ContactPairs, out: &mut [f64]);
 }
 
-impl<T: LoadSharing + ?Sized> LoadSharing for &T {
-    fn shares(&self, geometry: &GearGeometry, pairs: &ContactPairs, out: &mut [f64]) {
-        (**self).shares(geometry, pairs, out);
-    }
+macro_rules! forward_load_sharing {
+    ($($ptr:ty),*) => {$(
+        impl<T: LoadSharing + ?Sized> LoadSharing for $ptr {
+            fn shares(&self, geometry: &GearGeometry, pairs: &ContactPairs, out: &mut [f64]) {
+                (**self).shares(geometry, pairs, out);
+            }
+        }
+    )*};
 }
 
-impl<T: LoadSharing + ?Sized> LoadSharing for Box<T> {
-    fn shares(&self, geometry: &GearGeometry, pairs: &ContactPairs, out: &mut [f64]) {
-        (**self).shares(geometry, pairs, out);
-    }
-}
-
-impl<T: LoadSharing + ?Sized> LoadSharing for Arc<T> {
-    fn shares(&self, geometry: &GearGeometry, pairs: &ContactPairs, out: &mut [f64]) {
-        (**self).shares(geometry, pairs, out);
-    }
-}
+forward_load_sharing!(&T, Box<T>, Arc<T>);
 
 /// Equal shares: each of the `n` pairs in contact carries `1 / n`.
 ///

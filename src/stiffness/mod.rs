@@ -75,41 +75,23 @@ pub trait MeshStiffness: Send + Sync + std::fmt::Debug {
     }
 }
 
-impl<T: MeshStiffness + ?Sized> MeshStiffness for &T {
-    fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64 {
-        (**self).stiffness(flank, pinion_angle)
-    }
-    fn period(&self) -> Option<f64> {
-        (**self).period()
-    }
-    fn jump_angles(&self, flank: Flank) -> Vec<f64> {
-        (**self).jump_angles(flank)
-    }
+macro_rules! forward_mesh_stiffness {
+    ($($ptr:ty),*) => {$(
+        impl<T: MeshStiffness + ?Sized> MeshStiffness for $ptr {
+            fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64 {
+                (**self).stiffness(flank, pinion_angle)
+            }
+            fn period(&self) -> Option<f64> {
+                (**self).period()
+            }
+            fn jump_angles(&self, flank: Flank) -> Vec<f64> {
+                (**self).jump_angles(flank)
+            }
+        }
+    )*};
 }
 
-impl<T: MeshStiffness + ?Sized> MeshStiffness for Box<T> {
-    fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64 {
-        (**self).stiffness(flank, pinion_angle)
-    }
-    fn period(&self) -> Option<f64> {
-        (**self).period()
-    }
-    fn jump_angles(&self, flank: Flank) -> Vec<f64> {
-        (**self).jump_angles(flank)
-    }
-}
-
-impl<T: MeshStiffness + ?Sized> MeshStiffness for Arc<T> {
-    fn stiffness(&self, flank: Flank, pinion_angle: f64) -> f64 {
-        (**self).stiffness(flank, pinion_angle)
-    }
-    fn period(&self) -> Option<f64> {
-        (**self).period()
-    }
-    fn jump_angles(&self, flank: Flank) -> Vec<f64> {
-        (**self).jump_angles(flank)
-    }
-}
+forward_mesh_stiffness!(&T, Box<T>, Arc<T>);
 
 /// Checks a stiffness value: positive and finite.
 pub(crate) fn check_stiffness(name: &'static str, value: f64) -> crate::Result<f64> {
