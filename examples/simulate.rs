@@ -17,13 +17,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eprintln!("example: simulate examples/scenarios/paper.toml out/paper.csv");
         std::process::exit(2);
     };
-    let scenario = Scenario::from_file(scenario_path)?;
-    let pair = scenario.pair()?;
-    let sim = scenario.simulation()?;
+    // Errors are turned into their messages, which name the file, key or value at fault.
+    let scenario = Scenario::from_file(scenario_path).map_err(|e| e.to_string())?;
+    let pair = scenario.pair().map_err(|e| e.to_string())?;
+    let sim = scenario.simulation().map_err(|e| e.to_string())?;
     let started = std::time::Instant::now();
-    let response = pair.simulate(&sim)?;
+    let response = pair.simulate(&sim).map_err(|e| e.to_string())?;
     let elapsed = started.elapsed();
-    response.write_csv(csv_path)?;
+    response.write_csv(csv_path).map_err(|e| e.to_string())?;
     println!(
         "simulated {} s of {scenario_path} in {:.1} ms ({} steps, {} rejected, {} rhs evaluations)",
         sim.end() - sim.start(),
