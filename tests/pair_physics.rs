@@ -266,3 +266,26 @@ fn friction_makes_the_tooth_pair_changes_stop_times() {
         assert!(changes, "no zone change at t = {t}");
     }
 }
+
+/// The embedding pieces agree with each other: the mesh force from precomputed gaps equals
+/// the one from absolute coordinates, and the state constants index the documented layout.
+#[test]
+fn embedding_pieces_agree() {
+    use geardyn::state;
+    let pair = GearPair::table1();
+    let eta = pair.half_backlash();
+    let n = pair.positions();
+    let mut y = pair.initial_state();
+    y[state::Z] = -(eta + 3e-6); // drive flank 3 um deep
+    y[state::Y_P] = 2e-7;
+    y[state::Z + n] = -1e-3;
+    let t = 0.0123;
+    let c = pair.coordinates(t, &y);
+    let from_q = pair.mesh_force(&c.q, &c.qdot);
+    let from_gaps = pair.mesh_force_from_gaps(c.q[0], pair.gaps(&y), pair.gap_rates(&y), &c.qdot);
+    assert!(from_q.normal[0] > 0.0);
+    for f in 0..2 {
+        assert!((from_q.normal[f] - from_gaps.normal[f]).abs() <= 1e-9 * from_q.normal[0]);
+    }
+    assert_relative_eq!(pair.gaps(&y)[0], eta + 3e-6 + 2e-7, max_relative = 1e-12);
+}

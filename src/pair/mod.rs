@@ -10,6 +10,6 @@ mod simulate;
 
 pub use builder::{GearPairBuilder, StiffnessChoice};
 pub use drive::{PinionDrive, PrescribedMotion, TorqueFn};
-pub use model::{Coordinates, Energy, GearPair, MeshForce, coord};
+pub use model::{Coordinates, Energy, GearPair, MeshForce, coord, state};
 pub use response::{CSV_HEADER, ContactState, Impact, Response, Sample};
 pub use simulate::{MAX_SAMPLES, ResponseObserver, RunSummary, Simulation};

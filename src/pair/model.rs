@@ -26,6 +26,24 @@ pub mod coord {
     pub const Y_G: usize = 5;
 }
 
+/// Index of each position in the integrated state (see [`GearPair`]'s state layout); the
+/// rate of position `i` is at `i + GearPair::positions()`.
+pub mod state {
+    /// The gear's lag behind its rigid kinematic position, `z = R_gb theta_g - R_pb theta_p`
+    /// \[m\].
+    pub const Z: usize = 0;
+    /// Pinion x \[m\].
+    pub const X_P: usize = 1;
+    /// Gear x \[m\].
+    pub const X_G: usize = 2;
+    /// Pinion y \[m\].
+    pub const Y_P: usize = 3;
+    /// Gear y \[m\].
+    pub const Y_G: usize = 4;
+    /// Pinion angle \[rad\], present only when the pinion is torque-driven.
+    pub const THETA_P: usize = 5;
+}
+
 /// Absolute generalized coordinates and velocities of the pair at one instant.
 ///
 /// `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]` (\[rad\] and \[m\]); see [`coord`].
@@ -262,9 +280,19 @@ impl GearPair {
         }
     }
 
-    /// Number of position components in the state (5 prescribed, 6 torque-driven).
+    /// Number of position components in the state: 5 with prescribed pinion motion, 6 with
+    /// an applied torque. The rates follow the positions (see [`state`]).
+    ///
+    /// # Examples
+    /// ```
+    /// use geardyn::{GearPair, state};
+    /// let pair = GearPair::table1();
+    /// let mut y0 = pair.initial_state();
+    /// y0[state::Z + pair.positions()] = -0.01; // the gear starts 10 mm/s behind
+    /// assert_eq!(y0.len(), 2 * pair.positions());
+    /// ```
     #[inline]
-    fn positions(&self) -> usize {
+    pub fn positions(&self) -> usize {
         match self.drive {
             PinionDrive::Prescribed(_) => 5,
             PinionDrive::Torque(_) => 6,
@@ -385,6 +413,30 @@ impl GearPair {
         }
         let mut generalized = [0.0; 6];
         let (normal, stiffness) = self.mesh_into(q[0], gap, rate, qdot, true, &mut generalized);
+        MeshForce {
+            normal,
+            stiffness,
+            generalized,
+        }
+    }
+
+    /// Contact and friction forces of the mesh from the flank gaps `[delta_d, delta_c]` \[m\]
+    /// and their rates \[m/s\] computed by the caller, with the pinion angle \[rad\] for the
+    /// stiffness phase and the absolute velocities `qdot` for friction.
+    ///
+    /// Use this from a model that integrates its own relative coordinates: the gaps are
+    /// micrometres, and computing them as `R_pb theta_p - R_gb theta_g` from absolute
+    /// angles at speed loses them to cancellation.
+    pub fn mesh_force_from_gaps(
+        &self,
+        pinion_angle: f64,
+        gaps: [f64; 2],
+        gap_rates: [f64; 2],
+        qdot: &[f64; 6],
+    ) -> MeshForce {
+        let mut generalized = [0.0; 6];
+        let (normal, stiffness) =
+            self.mesh_into(pinion_angle, gaps, gap_rates, qdot, true, &mut generalized);
         MeshForce {
             normal,
             stiffness,
