@@ -299,12 +299,15 @@ impl GearPair {
         }
     }
 
-    /// Pinion angle, speed and (prescribed) acceleration at `(t, y)`.
+    /// Pinion angle and speed at `(t, y)`.
     #[inline]
-    fn pinion(&self, t: f64, y: &[f64]) -> (f64, f64, f64) {
+    fn pinion(&self, t: f64, y: &[f64]) -> (f64, f64) {
         match &self.drive {
-            PinionDrive::Prescribed(m) => m.kinematics(t),
-            PinionDrive::Torque(_) => (y[5], y[11], f64::NAN),
+            PinionDrive::Prescribed(m) => {
+                let (angle, speed, _) = m.kinematics(t);
+                (angle, speed)
+            }
+            PinionDrive::Torque(_) => (y[5], y[11]),
         }
     }
 
@@ -473,7 +476,7 @@ impl GearPair {
     pub fn coordinates(&self, t: f64, y: &[f64]) -> Coordinates {
         assert_eq!(y.len(), self.dim(), "state length");
         let n = self.positions();
-        let (theta_p, omega_p, _) = self.pinion(t, y);
+        let (theta_p, omega_p) = self.pinion(t, y);
         let theta_g = (y[0] + self.rpb * theta_p) / self.rgb;
         let omega_g = (y[n] + self.rpb * omega_p) / self.rgb;
         Coordinates {
