@@ -317,3 +317,57 @@ proptest! {
         }
     }
 }
+
+/// Leakage of a tone half-way between two bins (the worst case) stays below each window's
+/// highest sidelobe outside its main lobe, and the sidelobes fall off at the window's
+/// asymptotic rate.
+///
+/// Bounds from Harris (1978), Table 1 (highest sidelobe level): rectangular -13.3 dB, Hann
+/// -31.5 dB, Hamming -42.7 dB, Blackman -58.1 dB; the five-term flat top (MATLAB's
+/// `flattopwin`) is held to -70 dB. Main-lobe half-width: one bin per cosine term. Decay:
+/// 6 dB/octave for the rectangular window, 18 dB/octave for Hann.
+#[test]
+fn window_leakage_is_bounded_by_the_sidelobe_levels() {
+    let (n, fs) = (4096, 4096.0);
+    let f0 = 1000.5; // half a bin off
+    let x = tone(n, fs, f0, 1.0, 0.3);
+    let db = |a: f64| 20.0 * a.log10();
+    for (window, psll_db, half_width) in [
+        (Window::Rectangular, -13.3, 1.0),
+        (Window::Hann, -31.5, 2.0),
+        (Window::Hamming, -42.7, 2.0),
+        (Window::Blackman, -58.1, 3.0),
+        (Window::FlatTop, -70.0, 5.0),
+    ] {
+        let s = spectrum(&x, fs, window, false);
+        let worst = s
+            .frequencies()
+            .iter()
+            .zip(s.amplitudes())
+            .filter(|(f, _)| (**f - f0).abs() > half_width + 0.5)
+            .map(|(_, a)| *a)
+            .fold(0.0, f64::max);
+        // Allow 0.5 dB for the half-bin offset's scalloping of the reference.
+        assert!(
+            db(worst) < psll_db + 0.5,
+            "{window:?}: worst leakage {:.1} dB",
+            db(worst)
+        );
+    }
+    let leak_at = |window: Window, bins: f64| {
+        spectrum(&x, fs, window, false)
+            .amplitude_at(f0 + bins)
+            .unwrap()
+    };
+    let drop = |window: Window| db(leak_at(window, 8.5)) - db(leak_at(window, 64.5));
+    assert!(
+        drop(Window::Rectangular) > 15.0,
+        "rectangular: {:.1} dB",
+        drop(Window::Rectangular)
+    );
+    assert!(
+        drop(Window::Hann) > 45.0,
+        "Hann: {:.1} dB",
+        drop(Window::Hann)
+    );
+}
