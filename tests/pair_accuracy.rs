@@ -83,3 +83,28 @@ fn stopping_at_stiffness_jumps_saves_rejected_steps() {
         without.stats.rejected
     );
 }
+
+/// A looser tolerance on the rates alone saves work at a still small DTE error.
+#[test]
+fn a_separate_rate_tolerance_trades_accuracy_for_work() {
+    let pair = paper_pair();
+    let reference = pair
+        .simulate(
+            &Simulation::new(0.2)
+                .method(Method::Dop853)
+                .rtol(1e-13)
+                .atol(1e-16),
+        )
+        .unwrap();
+    let tight = pair.simulate(&Simulation::new(0.2)).unwrap();
+    let loose = pair
+        .simulate(&Simulation::new(0.2).atol_rates(1e-10))
+        .unwrap();
+    assert!(loose.stats.rhs_evals < tight.stats.rhs_evals);
+    assert!(max_dte_error(&loose, &reference) < SCIPY_DTE_ERROR);
+    assert!(
+        pair.simulate(&Simulation::new(0.2).atol_rates(-1.0))
+            .is_err(),
+        "a negative tolerance is rejected"
+    );
+}
