@@ -561,9 +561,9 @@ impl<T: Float> Solver<T> {
         let mut y_save = vec![T::zero(); n];
 
         // First stage and initial step.
-        system.rhs(t, &y, &mut eng.k[..n]);
+        system.rhs(t, &y, &mut eng.k[0]);
         stats.rhs_evals += 1;
-        if !eng.k[..n].iter().all(|v| v.is_finite()) {
+        if !eng.k[0].iter().all(|v| v.is_finite()) {
             return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
         }
         if m > 0 {
@@ -762,7 +762,8 @@ impl<T: Float> Solver<T> {
                     };
                     observer.on_step(&step)
                 };
-                y.copy_from_slice(&eng.y_new);
+                // The proposed state becomes the state; the old buffer is scratch.
+                std::mem::swap(&mut y, &mut eng.y_new);
                 eng.advance_fsal();
                 t = t_new;
                 if control == Control::Stop {
@@ -799,9 +800,9 @@ impl<T: Float> Solver<T> {
                     }
                 }
                 if restart {
-                    system.rhs(t, &y, &mut eng.k[..n]);
+                    system.rhs(t, &y, &mut eng.k[0]);
                     stats.rhs_evals += 1;
-                    if !eng.k[..n].iter().all(|v| v.is_finite()) {
+                    if !eng.k[0].iter().all(|v| v.is_finite()) {
                         return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
                     }
                     system.events(t, &y, &mut ev.g_prev);
@@ -822,9 +823,9 @@ impl<T: Float> Solver<T> {
                 if at_stop {
                     next_stop += 1;
                     // Restart at the stop time, FSAL invalidated, sampled just above it.
-                    system.rhs(right_of(t), &y, &mut eng.k[..n]);
+                    system.rhs(right_of(t), &y, &mut eng.k[0]);
                     stats.rhs_evals += 1;
-                    if !eng.k[..n].iter().all(|v| v.is_finite()) {
+                    if !eng.k[0].iter().all(|v| v.is_finite()) {
                         return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
                     }
                 } else {

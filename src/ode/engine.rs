@@ -8,7 +8,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::system::OdeSystem;
-use super::tableau::{ErrorEstimator, Scheme};
+use super::tableau::{ErrorEstimator, Row, Scheme};
 use num_traits::Float;
 use std::marker::PhantomData;
 
@@ -35,12 +35,21 @@ impl<T: Float> Atol<T> {
     }
 }
 
+/// Most stage buffers a method has (DOP853: 12 main, 1 FSAL, 3 dense-only).
+pub(crate) const MAX_STAGES: usize = 16;
+
+/// The stage derivatives of one step as slices of length `n` each (empty beyond the
+/// method's stages). Taken once per step, so that the inner loops index slices whose
+/// length the compiler knows to be `n` and need no bounds checks.
+type Stages<'a, T> = [&'a mut [T]; MAX_STAGES];
+
 /// Workspace of one solve, allocated once; the coefficients are the constants of the
 /// method `M`, so the stage loops are specialised per method at compile time.
 pub(crate) struct Engine<T, M> {
     n: usize,
-    /// Stage derivatives, stage `j` at `k[j*n..(j+1)*n]`; stage 0 is `f(t, y)`.
-    pub k: Vec<T>,
+    /// Stage derivatives, stage `j` in `k[j]` (`n` values; empty beyond the method's
+    /// stages); stage 0 is `f(t, y)`.
+    pub k: [Vec<T>; MAX_STAGES],
     /// Stage state scratch.
     ytmp: Vec<T>,
     scratch2: Vec<T>,
@@ -58,10 +67,17 @@ pub(crate) struct Engine<T, M> {
 impl<T: Float, M: Scheme> Engine<T, M> {
     pub fn new(n: usize, rtol: T, atol: Atol<T>) -> Self {
         let tab = &M::TAB;
+        const { assert!(M::TAB.n_stages() <= MAX_STAGES) };
         let n_cont = 4 + tab.dense_rows.len();
         Engine {
             n,
-            k: vec![T::zero(); tab.n_stages() * n],
+            k: std::array::from_fn(|s| {
+                if s < tab.n_stages() {
+                    vec![T::zero(); n]
+                } else {
+                    Vec::new()
+                }
+            }),
             ytmp: vec![T::zero(); n],
             scratch2: vec![T::zero(); n],
             y_new: vec![T::zero(); n],
@@ -88,91 +104,159 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         M::TAB.n_dense_extra
     }
 
-    /// Error weight of component `i` for states `y0`, `y1`.
-    #[inline]
-    fn sk(&self, i: usize, y0: T, y1: T) -> T {
-        self.atol.get(i) + self.rtol * y0.abs().max(y1.abs())
+    /// The method's stage buffers as slices of length exactly `n` (written out, so that
+    /// the array is built in registers with no loop).
+    #[inline(always)]
+    fn stages(k: &mut [Vec<T>; MAX_STAGES], n: usize) -> Stages<'_, T> {
+        #[inline(always)]
+        fn take<T, M: Scheme>(v: &mut [T], s: usize, n: usize) -> &mut [T] {
+            if s < M::TAB.n_stages() {
+                &mut v[..n]
+            } else {
+                &mut []
+            }
+        }
+        let [
+            k0,
+            k1,
+            k2,
+            k3,
+            k4,
+            k5,
+            k6,
+            k7,
+            k8,
+            k9,
+            k10,
+            k11,
+            k12,
+            k13,
+            k14,
+            k15,
+        ] = k;
+        [
+            take::<T, M>(k0, 0, n),
+            take::<T, M>(k1, 1, n),
+            take::<T, M>(k2, 2, n),
+            take::<T, M>(k3, 3, n),
+            take::<T, M>(k4, 4, n),
+            take::<T, M>(k5, 5, n),
+            take::<T, M>(k6, 6, n),
+            take::<T, M>(k7, 7, n),
+            take::<T, M>(k8, 8, n),
+            take::<T, M>(k9, 9, n),
+            take::<T, M>(k10, 10, n),
+            take::<T, M>(k11, 11, n),
+            take::<T, M>(k12, 12, n),
+            take::<T, M>(k13, 13, n),
+            take::<T, M>(k14, 14, n),
+            take::<T, M>(k15, 15, n),
+        ]
     }
 
-    /// `out = sum row_j k_j`, each component summed in the order of the row (Hairer's
-    /// order). Four components are accumulated at once so that their sums run in parallel.
+    /// `out = sum row_j k_j` (or `out = y + h * sum row_j k_j` with `axpy = Some((y, h))`,
+    /// the sum taken first as in Hairer's codes), each component summed in the order of the
+    /// row (Hairer's order). Four components are accumulated at once so that their sums run
+    /// in parallel.
     #[inline(always)]
-    fn lincomb(k: &[T], n: usize, row: &[(usize, f64)], out: &mut [T]) {
+    fn lincomb(ks: &Stages<'_, T>, n: usize, row: Row, axpy: Option<(&[T], T)>, out: &mut [T]) {
         let zero = T::zero();
+        let out = &mut out[..n];
+        let (y, h) = match axpy {
+            Some((y, h)) => (&y[..n], Some(h)),
+            None => (&[][..], None),
+        };
+        let fin = |i: usize, acc: T| match h {
+            Some(h) => y[i] + h * acc,
+            None => acc,
+        };
         let mut i = 0;
         while i + 4 <= n {
             let (mut a0, mut a1, mut a2, mut a3) = (zero, zero, zero, zero);
             for &(j, c) in row {
                 let c = cst::<T>(c);
-                let kj = &k[j * n + i..j * n + i + 4];
+                let kj = &ks[j][i..i + 4];
                 a0 = a0 + c * kj[0];
                 a1 = a1 + c * kj[1];
                 a2 = a2 + c * kj[2];
                 a3 = a3 + c * kj[3];
             }
-            let o = &mut out[i..i + 4];
-            o[0] = a0;
-            o[1] = a1;
-            o[2] = a2;
-            o[3] = a3;
+            out[i] = fin(i, a0);
+            out[i + 1] = fin(i + 1, a1);
+            out[i + 2] = fin(i + 2, a2);
+            out[i + 3] = fin(i + 3, a3);
             i += 4;
         }
         if i + 2 <= n {
             let (mut a0, mut a1) = (zero, zero);
             for &(j, c) in row {
                 let c = cst::<T>(c);
-                let kj = &k[j * n + i..j * n + i + 2];
+                let kj = &ks[j][i..i + 2];
                 a0 = a0 + c * kj[0];
                 a1 = a1 + c * kj[1];
             }
-            out[i] = a0;
-            out[i + 1] = a1;
+            out[i] = fin(i, a0);
+            out[i + 1] = fin(i + 1, a1);
             i += 2;
         }
         if i < n {
             let mut acc = zero;
             for &(j, c) in row {
-                acc = acc + cst::<T>(c) * k[j * n + i];
+                acc = acc + cst::<T>(c) * ks[j][i];
             }
-            out[i] = acc;
+            out[i] = fin(i, acc);
         }
-    }
-
-    /// `out = y + h * sum row_j k_j`, the sum taken first as in Hairer's codes.
-    #[inline(always)]
-    fn combine(k: &[T], n: usize, y: &[T], h: T, row: &[(usize, f64)], out: &mut [T]) {
-        Self::lincomb(k, n, row, out);
-        for (o, &yi) in out.iter_mut().zip(y) {
-            *o = yi + h * *o;
-        }
-    }
-
-    /// Evaluates stage `s` at time `ts` from the state in `ytmp`.
-    #[inline]
-    fn eval_stage<S: OdeSystem<T> + ?Sized>(&mut self, sys: &S, s: usize, ts: T) {
-        let n = self.n;
-        sys.rhs(ts, &self.ytmp, &mut self.k[s * n..(s + 1) * n]);
     }
 
     /// Main stage `s` of a step (nothing if the method has fewer stages).
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn stage<S: OdeSystem<T> + ?Sized>(&mut self, sys: &S, s: usize, t: T, y: &[T], h: T, t_c1: T) {
+    fn stage<S: OdeSystem<T> + ?Sized>(
+        sys: &S,
+        ks: &mut Stages<'_, T>,
+        ytmp: &mut [T],
+        y_new: &mut [T],
+        s: usize,
+        t: T,
+        y: &[T],
+        h: T,
+        t_c1: T,
+    ) {
         let tab = &M::TAB;
         if s >= tab.n_main {
             return;
         }
-        let n = self.n;
+        let n = y.len();
         let ts = if tab.c[s] == 1.0 {
             t_c1
         } else {
             t + cst::<T>(tab.c[s]) * h
         };
         if tab.fsal_in_main && s == tab.fsal_index() {
-            Self::combine(&self.k, n, y, h, tab.b, &mut self.y_new);
-            sys.rhs(ts, &self.y_new, &mut self.k[s * n..(s + 1) * n]);
+            Self::lincomb(ks, n, tab.b, Some((y, h)), y_new);
+            sys.rhs(ts, y_new, ks[s]);
         } else {
-            Self::combine(&self.k, n, y, h, tab.a[s], &mut self.ytmp);
-            self.eval_stage(sys, s, ts);
+            Self::lincomb(ks, n, tab.a[s], Some((y, h)), ytmp);
+            sys.rhs(ts, ytmp, ks[s]);
+        }
+    }
+
+    /// The error norm `sqrt(sum (e_i / sk_i)^2 / n)` terms, summed with the weight
+    /// `sk_i = atol_i + rtol max(|y_i|, |y_new_i|)`; `atol_i` is given as a function so
+    /// that the scalar case is a constant in the loop.
+    #[inline(always)]
+    fn sum_sq(
+        y: &[T],
+        y_new: &[T],
+        rtol: T,
+        atol_i: impl Fn(usize) -> T,
+        mut term: impl FnMut(usize, T),
+    ) {
+        let n = y.len();
+        let y_new = &y_new[..n];
+        for i in 0..n {
+            let sk = atol_i(i) + rtol * y[i].abs().max(y_new[i].abs());
+            term(i, sk);
         }
     }
 
@@ -188,66 +272,97 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         t_c1: T,
     ) -> (T, bool) {
         let n = self.n;
+        let y = &y[..n];
         let one = T::one();
         let tab = &M::TAB;
+        let Engine {
+            k,
+            ytmp,
+            scratch2,
+            y_new,
+            rtol,
+            atol,
+            ..
+        } = self;
+        let (ytmp, scratch2, y_new, rtol) =
+            (&mut ytmp[..n], &mut scratch2[..n], &mut y_new[..n], *rtol);
+        let mut ks = Self::stages(k, n);
         // Stages written out one by one: with a constant stage index the row is a constant
         // and its loop unrolls with the coefficients folded in.
-        self.stage(sys, 1, t, y, h, t_c1);
-        self.stage(sys, 2, t, y, h, t_c1);
-        self.stage(sys, 3, t, y, h, t_c1);
-        self.stage(sys, 4, t, y, h, t_c1);
-        self.stage(sys, 5, t, y, h, t_c1);
-        self.stage(sys, 6, t, y, h, t_c1);
-        self.stage(sys, 7, t, y, h, t_c1);
-        self.stage(sys, 8, t, y, h, t_c1);
-        self.stage(sys, 9, t, y, h, t_c1);
-        self.stage(sys, 10, t, y, h, t_c1);
-        self.stage(sys, 11, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 1, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 2, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 3, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 4, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 5, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 6, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 7, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 8, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 9, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 10, t, y, h, t_c1);
+        Self::stage(sys, &mut ks, ytmp, y_new, 11, t, y, h, t_c1);
         const { assert!(M::TAB.n_main <= 12) };
-        let k = &self.k;
         let mut finite = true;
         match tab.error {
             ErrorEstimator::None => {
-                Self::combine(k, n, y, h, tab.b, &mut self.y_new);
-                for &v in self.y_new.iter().chain(&k[..tab.n_main * n]) {
+                Self::lincomb(&ks, n, tab.b, Some((y, h)), y_new);
+                for &v in y_new.iter() {
                     finite &= v.is_finite();
+                }
+                for kj in &ks[..tab.n_main] {
+                    for &v in kj.iter() {
+                        finite &= v.is_finite();
+                    }
                 }
                 (T::zero(), finite)
             }
             ErrorEstimator::Embedded(e) => {
                 // DOPRI5: err = sqrt(sum (h e.k / sk)^2 / n).
-                Self::lincomb(k, n, e, &mut self.ytmp);
-                let mut err = T::zero();
-                for i in 0..n {
-                    let ei = self.ytmp[i] * h;
-                    let yn = self.y_new[i];
+                Self::lincomb(&ks, n, e, None, ytmp);
+                for &yn in y_new.iter() {
                     finite &= yn.is_finite();
-                    let sk = self.sk(i, y[i], yn);
+                }
+                let mut err = T::zero();
+                let term = |i: usize, sk: T| {
+                    let ei = ytmp[i] * h;
                     err = err + (ei / sk) * (ei / sk);
+                };
+                match atol {
+                    Atol::Scalar(a) => Self::sum_sq(y, y_new, rtol, |_| *a, term),
+                    Atol::PerComponent(v) => {
+                        let v = &v[..n];
+                        Self::sum_sq(y, y_new, rtol, |i| v[i], term)
+                    }
                 }
                 let err = (err / cst(n as f64)).sqrt();
                 (err, finite && err.is_finite())
             }
             ErrorEstimator::Dop853 { e5, bhh } => {
                 // DOP853: the 5th- and 3rd-order estimators, combined.
-                Self::lincomb(k, n, tab.b, &mut self.ytmp);
-                Self::lincomb(k, n, e5, &mut self.scratch2);
+                Self::lincomb(&ks, n, tab.b, None, ytmp);
+                Self::lincomb(&ks, n, e5, None, scratch2);
+                for i in 0..n {
+                    let yn = y[i] + h * ytmp[i];
+                    y_new[i] = yn;
+                    finite &= yn.is_finite();
+                }
                 let mut err = T::zero();
                 let mut err2 = T::zero();
-                for i in 0..n {
-                    let incr = self.ytmp[i];
-                    let yn = y[i] + h * incr;
-                    self.y_new[i] = yn;
-                    finite &= yn.is_finite();
-                    let sk = self.sk(i, y[i], yn);
+                let term = |i: usize, sk: T| {
                     // K4 - BHH1 K1 - BHH2 K9 - BHH3 K12, term by term as in DOP853.
-                    let mut e3 = incr;
+                    let mut e3 = ytmp[i];
                     for &(j, c) in bhh {
-                        e3 = e3 - cst::<T>(c) * k[j * n + i];
+                        e3 = e3 - cst::<T>(c) * ks[j][i];
                     }
                     err2 = err2 + (e3 / sk) * (e3 / sk);
-                    let e = self.scratch2[i];
+                    let e = scratch2[i];
                     err = err + (e / sk) * (e / sk);
+                };
+                match atol {
+                    Atol::Scalar(a) => Self::sum_sq(y, y_new, rtol, |_| *a, term),
+                    Atol::PerComponent(v) => {
+                        let v = &v[..n];
+                        Self::sum_sq(y, y_new, rtol, |i| v[i], term)
+                    }
                 }
                 let mut deno = err + cst::<T>(0.01) * err2;
                 if deno <= T::zero() {
@@ -262,49 +377,60 @@ impl<T: Float, M: Scheme> Engine<T, M> {
     /// Evaluates `f(t_c1, y_new)` into the FSAL stage when the method needs it after
     /// acceptance. Returns whether it is finite.
     pub fn finish_accepted<S: OdeSystem<T> + ?Sized>(&mut self, sys: &S, t_c1: T) -> bool {
-        let n = self.n;
         let fsal = M::TAB.fsal_index();
-        if !M::TAB.fsal_in_main {
-            sys.rhs(t_c1, &self.y_new, &mut self.k[fsal * n..(fsal + 1) * n]);
+        if M::TAB.fsal_in_main {
+            // The FSAL stage is a main stage that enters the error estimate with a nonzero
+            // weight (DOPRI5's -1/40): `attempt` reported it non-finite already.
+            return true;
         }
-        self.k[fsal * n..(fsal + 1) * n]
-            .iter()
-            .all(|v| v.is_finite())
+        sys.rhs(t_c1, &self.y_new, &mut self.k[fsal]);
+        self.k[fsal].iter().all(|v| v.is_finite())
     }
 
     /// Builds the dense output of the accepted step `(t, y) -> (t + h, y_new)`
     /// (`CONT` of Hairer's codes), evaluating the dense-only stages first.
     pub fn prepare_dense<S: OdeSystem<T> + ?Sized>(&mut self, sys: &S, t: T, y: &[T], h: T) {
         let n = self.n;
+        let y = &y[..n];
         let tab = &M::TAB;
         let fsal = tab.fsal_index();
+        let Engine {
+            k,
+            ytmp,
+            y_new,
+            cont,
+            ..
+        } = self;
+        let (ytmp, y_new) = (&mut ytmp[..n], &y_new[..n]);
+        let ks = Self::stages(k, n);
         for s in fsal + 1..fsal + 1 + tab.n_dense_extra {
             let ts = t + cst::<T>(tab.c[s]) * h;
-            Self::combine(&self.k, n, y, h, tab.a[s], &mut self.ytmp);
-            self.eval_stage(sys, s, ts);
+            Self::lincomb(&ks, n, tab.a[s], Some((y, h)), ytmp);
+            sys.rhs(ts, ytmp, ks[s]);
         }
-        let (k, cont) = (&self.k, &mut self.cont);
-        let kf = &k[fsal * n..(fsal + 1) * n];
+        let (c0, rest) = cont.split_at_mut(n);
+        let (c1, rest) = rest.split_at_mut(n);
+        let (c2, rest) = rest.split_at_mut(n);
+        let (c3, rest) = rest.split_at_mut(n);
+        let (k0, kf) = (&ks[0], &ks[fsal]);
         for i in 0..n {
-            let ydiff = self.y_new[i] - y[i];
-            let bspl = h * k[i] - ydiff;
-            cont[i] = y[i];
-            cont[n + i] = ydiff;
-            cont[2 * n + i] = bspl;
-            cont[3 * n + i] = ydiff - h * kf[i] - bspl;
+            let ydiff = y_new[i] - y[i];
+            let bspl = h * k0[i] - ydiff;
+            c0[i] = y[i];
+            c1[i] = ydiff;
+            c2[i] = bspl;
+            c3[i] = ydiff - h * kf[i] - bspl;
         }
         for (r, row) in tab.dense_rows.iter().enumerate() {
-            let block = &mut cont[(4 + r) * n..(5 + r) * n];
-            Self::lincomb(k, n, row, block);
+            let block = &mut rest[r * n..(r + 1) * n];
+            Self::lincomb(&ks, n, row, None, block);
             block.iter_mut().for_each(|o| *o = h * *o);
         }
     }
 
-    /// Copies `f(t + h, y_new)` into stage 0 for the next step.
+    /// Makes `f(t + h, y_new)` stage 0 for the next step (swaps the buffers, no copy).
     pub fn advance_fsal(&mut self) {
-        let n = self.n;
-        let fsal = M::TAB.fsal_index();
-        self.k.copy_within(fsal * n..(fsal + 1) * n, 0);
+        self.k.swap(0, M::TAB.fsal_index());
     }
 
     /// Hairer's `HINIT`: initial step-size guess for a method of order `iord`, with
@@ -322,7 +448,7 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         let mut dny = T::zero();
         for i in 0..n {
             let sk = self.atol.get(i) + self.rtol * y[i].abs();
-            dnf = dnf + (self.k[i] / sk) * (self.k[i] / sk);
+            dnf = dnf + (self.k[0][i] / sk) * (self.k[0][i] / sk);
             dny = dny + (y[i] / sk) * (y[i] / sk);
         }
         let tiny = cst::<T>(1e-10);
@@ -333,14 +459,14 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         };
         h = h.min(hmax);
         for i in 0..n {
-            self.ytmp[i] = y[i] + h * self.k[i];
+            self.ytmp[i] = y[i] + h * self.k[0][i];
         }
         // Stage 1's buffer serves as F1.
-        sys.rhs(t + h, &self.ytmp, &mut self.k[n..2 * n]);
+        sys.rhs(t + h, &self.ytmp, &mut self.k[1]);
         let mut der2 = T::zero();
         for i in 0..n {
             let sk = self.atol.get(i) + self.rtol * y[i].abs();
-            let d = (self.k[n + i] - self.k[i]) / sk;
+            let d = (self.k[1][i] - self.k[0][i]) / sk;
             der2 = der2 + d * d;
         }
         let der2 = der2.sqrt() / h;
