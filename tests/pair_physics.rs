@@ -289,3 +289,23 @@ fn embedding_pieces_agree() {
     }
     assert_relative_eq!(pair.gaps(&y)[0], eta + 3e-6 + 2e-7, max_relative = 1e-12);
 }
+
+/// Without contact events a torque-driven pair still stops at its stiffness jumps (located
+/// as events) and reports no impacts, none of the jump events mistaken for one.
+#[test]
+fn contact_events_off_keeps_the_jumps_and_reports_no_impacts() {
+    let pair = GearPair::builder()
+        .drive(PinionDrive::torque(|_| 0.0))
+        .friction(CoulombFriction::none())
+        .build()
+        .unwrap();
+    let mut y0 = rattling_state(&pair);
+    y0[pair.dim() - 1] = 100.0; // the pinion turns through many mesh cycles
+    let sim = Simulation::new(0.01).initial_state(y0);
+    let with = pair.simulate(&sim).unwrap();
+    let without = pair.simulate(&sim.clone().contact_events(false)).unwrap();
+    assert!(with.impacts.len() > 2);
+    assert!(without.impacts.is_empty(), "{:?}", without.impacts);
+    // 100 rad/s for 10 ms is 3 mesh cycles: at least 8 stiffness jumps located.
+    assert!(without.stats.events >= 8, "{} events", without.stats.events);
+}

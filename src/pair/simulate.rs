@@ -251,6 +251,9 @@ struct Recorder<'a, O: ResponseObserver + ?Sized> {
     next: usize,
     last: usize,
     buf: Vec<f64>,
+    /// Added to the solver's event indices to get the pair's ([`WithoutEvents`] drops the
+    /// contact events from the front of the list).
+    event_offset: usize,
 }
 
 impl<O: ResponseObserver + ?Sized> Recorder<'_, O> {
@@ -278,7 +281,7 @@ impl<O: ResponseObserver + ?Sized> Observer<f64> for Recorder<'_, O> {
     }
 
     fn on_event(&mut self, event: &Event<f64>, y: &mut [f64]) -> EventAction {
-        if let Some((f, 0)) = self.pair.contact_event(event.index)
+        if let Some((f, 0)) = self.pair.contact_event(event.index + self.event_offset)
             && event.direction == Direction::Rising
         {
             let flank = [Flank::Drive, Flank::Coast][f];
@@ -397,6 +400,11 @@ impl GearPair {
             next: 1,
             last,
             buf: vec![0.0; y0.len()],
+            event_offset: if sim.contact_events {
+                0
+            } else {
+                2 * self.event_boundaries().len()
+            },
         };
         let mut solver = Solver::new(sim.method)
             .rtol(sim.rtol)
