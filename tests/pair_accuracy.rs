@@ -28,17 +28,21 @@ fn max_dte_error(a: &geardyn::Response, b: &geardyn::Response) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The paper case at DOP853, rtol 1e-13: the reference the tolerances are judged against.
+fn reference(pair: &GearPair) -> geardyn::Response {
+    pair.simulate(
+        &Simulation::new(0.2)
+            .method(Method::Dop853)
+            .rtol(1e-13)
+            .atol(1e-16),
+    )
+    .unwrap()
+}
+
 #[test]
 fn paper_case_is_as_accurate_as_the_scipy_script_with_fewer_evaluations() {
     let pair = paper_pair();
-    let reference = pair
-        .simulate(
-            &Simulation::new(0.2)
-                .method(Method::Dop853)
-                .rtol(1e-13)
-                .atol(1e-16),
-        )
-        .unwrap();
+    let reference = reference(&pair);
     let run = pair
         .simulate(&Simulation::new(0.2).rtol(1e-6).atol(1e-12))
         .unwrap();
@@ -88,14 +92,7 @@ fn stopping_at_stiffness_jumps_saves_rejected_steps() {
 #[test]
 fn a_separate_rate_tolerance_trades_accuracy_for_work() {
     let pair = paper_pair();
-    let reference = pair
-        .simulate(
-            &Simulation::new(0.2)
-                .method(Method::Dop853)
-                .rtol(1e-13)
-                .atol(1e-16),
-        )
-        .unwrap();
+    let reference = reference(&pair);
     let tight = pair.simulate(&Simulation::new(0.2)).unwrap();
     let loose = pair
         .simulate(&Simulation::new(0.2).atol_rates(1e-10))
