@@ -154,57 +154,62 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         ]
     }
 
-    /// `out = sum row_j k_j` (or `out = y + h * sum row_j k_j` with `axpy = Some((y, h))`,
-    /// the sum taken first as in Hairer's codes), each component summed in the order of the
-    /// row (Hairer's order). Four components are accumulated at once so that their sums run
-    /// in parallel.
+    /// `out = sum row_j k_j`, or `out = y + sum (h row_j) k_j` with `axpy = Some((y, h))`,
+    /// each component summed in the order of the row (stages ascending). Four components
+    /// are accumulated at once so that their sums run in parallel.
+    ///
+    /// The sum starts from `y` and takes `h` into the coefficients rather than forming
+    /// `y + h * (sum row_j k_j)` as Hairer's codes do: the stages are computed one after
+    /// the other, and the newest stage, which everything waits for, then enters with one
+    /// multiply and one add instead of three operations in a row. This shortens the
+    /// dependency chain of every stage by two floating-point latencies, which is most of
+    /// the integrator's own cost on small systems; the rounding differs from Hairer's in
+    /// the last bits only, and his step counts on the Arenstorf orbit are still met.
     #[inline(always)]
     fn lincomb(ks: &Stages<'_, T>, n: usize, row: Row, axpy: Option<(&[T], T)>, out: &mut [T]) {
         let zero = T::zero();
         let out = &mut out[..n];
         let (y, h) = match axpy {
-            Some((y, h)) => (&y[..n], Some(h)),
-            None => (&[][..], None),
+            Some((y, h)) => (&y[..n], h),
+            None => (&[][..], T::one()),
         };
-        let fin = |i: usize, acc: T| match h {
-            Some(h) => y[i] + h * acc,
-            None => acc,
-        };
+        let has_y = axpy.is_some();
+        let init = |i: usize| if has_y { y[i] } else { zero };
         let mut i = 0;
         while i + 4 <= n {
-            let (mut a0, mut a1, mut a2, mut a3) = (zero, zero, zero, zero);
+            let (mut a0, mut a1, mut a2, mut a3) = (init(i), init(i + 1), init(i + 2), init(i + 3));
             for &(j, c) in row {
-                let c = cst::<T>(c);
+                let c = h * cst::<T>(c);
                 let kj = &ks[j][i..i + 4];
                 a0 = a0 + c * kj[0];
                 a1 = a1 + c * kj[1];
                 a2 = a2 + c * kj[2];
                 a3 = a3 + c * kj[3];
             }
-            out[i] = fin(i, a0);
-            out[i + 1] = fin(i + 1, a1);
-            out[i + 2] = fin(i + 2, a2);
-            out[i + 3] = fin(i + 3, a3);
+            out[i] = a0;
+            out[i + 1] = a1;
+            out[i + 2] = a2;
+            out[i + 3] = a3;
             i += 4;
         }
         if i + 2 <= n {
-            let (mut a0, mut a1) = (zero, zero);
+            let (mut a0, mut a1) = (init(i), init(i + 1));
             for &(j, c) in row {
-                let c = cst::<T>(c);
+                let c = h * cst::<T>(c);
                 let kj = &ks[j][i..i + 2];
                 a0 = a0 + c * kj[0];
                 a1 = a1 + c * kj[1];
             }
-            out[i] = fin(i, a0);
-            out[i + 1] = fin(i + 1, a1);
+            out[i] = a0;
+            out[i + 1] = a1;
             i += 2;
         }
         if i < n {
-            let mut acc = zero;
+            let mut acc = init(i);
             for &(j, c) in row {
-                acc = acc + cst::<T>(c) * ks[j][i];
+                acc = acc + h * cst::<T>(c) * ks[j][i];
             }
-            out[i] = fin(i, acc);
+            out[i] = acc;
         }
     }
 
