@@ -54,13 +54,17 @@ impl OdeSystem for Ours {
 }
 
 type V4 = SVector<f64, 4>;
+/// The problem for `ode_solvers`; counts its evaluations only when `evals` is given, so
+/// that the timed runs do exactly the work of `Ours`.
 struct Theirs {
     f: fn(&[f64], &mut [f64]),
-    evals: Cell<usize>,
+    evals: Option<Cell<usize>>,
 }
 impl System<f64, V4> for Theirs {
     fn system(&self, _t: f64, y: &V4, dy: &mut V4) {
-        self.evals.set(self.evals.get() + 1);
+        if let Some(evals) = &self.evals {
+            evals.set(evals.get() + 1);
+        }
         (self.f)(y.as_slice(), dy.as_mut_slice())
     }
 }
@@ -114,12 +118,12 @@ fn bench(c: &mut Criterion) {
         for (label, dop853) in [("ode_solvers Dopri5", false), ("ode_solvers Dop853", true)] {
             let sys = Theirs {
                 f,
-                evals: Cell::new(0),
+                evals: Some(Cell::new(0)),
             };
             let y = theirs(dop853, &sys, &y0, t_end);
             println!(
                 "{name}: {label}: {} rhs evaluations (counted in the system), y(T) = {:?}",
-                sys.evals.get(),
+                sys.evals.as_ref().map_or(0, Cell::get),
                 y.as_slice()
             );
         }
@@ -129,10 +133,7 @@ fn bench(c: &mut Criterion) {
             .sample_size(20)
             .measurement_time(Duration::from_secs(2))
             .warm_up_time(Duration::from_millis(500));
-        let sys = Theirs {
-            f,
-            evals: Cell::new(0),
-        };
+        let sys = Theirs { f, evals: None };
         group.bench_function("geardyn Dopri5", |b| {
             b.iter(|| ours(Method::Dopri5, f, black_box(&y0), t_end))
         });
