@@ -248,6 +248,29 @@ fn bad_settings_are_errors() {
     }
 }
 
+/// A system without states.
+struct Empty;
+impl OdeSystem for Empty {
+    fn dim(&self) -> usize {
+        0
+    }
+    fn rhs(&self, _t: f64, _y: &[f64], _f: &mut [f64]) {}
+}
+
+#[test]
+fn a_system_without_states_is_an_invalid_setting() {
+    // The error norm averages over the components; with none the adaptive methods would
+    // see 0 / 0 and report a non-finite state at t0, which is not what went wrong.
+    for method in all_methods() {
+        let s = Solver::new(method);
+        expect_invalid(s.solve(&Empty, 0.0, &[], 1.0, &mut ()), "dim");
+        assert!(matches!(
+            s.solve_at(&Empty, 0.0, &[], &[0.5, 1.0]),
+            Err(IntegrationError::InvalidSetting { name: "dim", .. })
+        ));
+    }
+}
+
 /// `y' = y^2` from `y(0) = 1` is infinite at `t = 1`.
 struct BlowUp;
 impl OdeSystem for BlowUp {

@@ -346,6 +346,14 @@ impl<T: Float> Solver<T> {
     }
 
     fn validate(&self, n: usize, t0: T, y0: &[T], t_end: T) -> Result<Atol<T>, IntegrationError> {
+        if n == 0 {
+            // The error norm averages over the components: with none it is 0 / 0.
+            return Err(invalid(
+                "dim",
+                0.0,
+                "the system must have at least one state",
+            ));
+        }
         if y0.len() != n {
             return Err(invalid(
                 "y0",
@@ -462,9 +470,9 @@ impl<T: Float> Solver<T> {
     ///
     /// # Errors
     ///
-    /// [`IntegrationError::InvalidSetting`] for an invalid setting or time span (`y0`
-    /// of the wrong length or not finite, `t_end < t0`, a tolerance not positive and
-    /// finite, ...), [`IntegrationError::NonFiniteState`] when the state or its derivative
+    /// [`IntegrationError::InvalidSetting`] for an invalid setting or time span (a system
+    /// of dimension 0, `y0` of the wrong length or not finite, `t_end < t0`, a tolerance
+    /// not positive and finite, ...), [`IntegrationError::NonFiniteState`] when the state or its derivative
     /// becomes NaN or infinite, [`IntegrationError::StepSizeTooSmall`] when the tolerance
     /// cannot be met, [`IntegrationError::TooManySteps`] beyond the step budget.
     ///
