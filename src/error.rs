@@ -87,6 +87,14 @@ pub enum IntegrationError {
         /// Time of the failure.
         t: f64,
     },
+    /// An event function returned NaN, so whether it crossed zero cannot be decided.
+    #[error("event function {index} is NaN at t = {t}")]
+    NonFiniteEvent {
+        /// Index of the event function.
+        index: usize,
+        /// Time of the failure.
+        t: f64,
+    },
     /// The step budget was used up before the end of the time span.
     #[error("more than {max_steps} steps needed, stopped at t = {t}")]
     TooManySteps {

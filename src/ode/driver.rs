@@ -247,8 +247,8 @@ fn illinois<T: Float>(mut a: T, mut fa: T, mut b: T, mut fb: T, mut f: impl FnMu
         if fc == T::zero() {
             return c;
         }
-        if !fc.is_finite() {
-            // Cannot trust the interpolant here: fall back to the bracket end.
+        if fc.is_nan() {
+            // No sign to go by (the caller reports it): fall back to the bracket end.
             return b;
         }
         if (fc < T::zero()) == (fb < T::zero()) {
@@ -472,9 +472,12 @@ impl<T: Float> Solver<T> {
     ///
     /// [`IntegrationError::InvalidSetting`] for an invalid setting or time span (a system
     /// of dimension 0, `y0` of the wrong length or not finite, `t_end < t0`, a tolerance
-    /// not positive and finite, ...), [`IntegrationError::NonFiniteState`] when the state or its derivative
-    /// becomes NaN or infinite, [`IntegrationError::StepSizeTooSmall`] when the tolerance
-    /// cannot be met, [`IntegrationError::TooManySteps`] beyond the step budget.
+    /// not positive and finite, ...), [`IntegrationError::NonFiniteState`] when the state
+    /// or its derivative becomes NaN or infinite (including a state that an event callback
+    /// leaves so and stops on), [`IntegrationError::NonFiniteEvent`] when an event function
+    /// is NaN, [`IntegrationError::StepSizeTooSmall`] when the tolerance cannot be met or a
+    /// step (RK4's too) is below what `t` resolves, [`IntegrationError::TooManySteps`]
+    /// beyond the step budget.
     ///
     /// # References
     ///
@@ -576,6 +579,7 @@ impl<T: Float> Solver<T> {
         }
         if m > 0 {
             system.events(t, &y, &mut ev.g_prev);
+            check_events(&ev.g_prev, t)?;
             for i in 0..m {
                 if ev.g_prev[i] == T::zero() {
                     ev.side[i] = Side::JustHandled;
@@ -590,7 +594,11 @@ impl<T: Float> Solver<T> {
                 Some(h) => h.min(hmax),
                 None => {
                     stats.rhs_evals += 1;
-                    eng.hinit(system, t, &y, cst(ctl.hinit_order), hmax)
+                    let h = eng.hinit(system, t, &y, cst(ctl.hinit_order), hmax);
+                    // Far from t = 0 the estimate can fall below what t resolves (HINIT's
+                    // fallback is 1e-6): start at 100 ulps of t instead, which the
+                    // controller then adjusts.
+                    h.max(cst::<T>(100.0) * T::epsilon() * t.abs()).min(hmax)
                 }
             },
         };
@@ -615,9 +623,19 @@ impl<T: Float> Solver<T> {
                     max_steps: self.max_steps,
                 });
             }
-            if adaptive
-                && (tenth * h.abs() <= t.abs().max(T::min_positive_value()) * eps
-                    || !(h > T::zero()))
+            let at_stop = next_stop < stops.len();
+            let target = if at_stop { stops[next_stop] } else { t_end };
+            let (h_try, landing) = if t + hundredth * h - target > T::zero() {
+                (target - t, true)
+            } else {
+                (h, false)
+            };
+            // Hairer's test, for RK4's fixed step too: a step below ten ulps of `t` has
+            // collapsed (or makes no progress). A step that reaches its target is exempt,
+            // so that a span or stop interval that short is still covered.
+            let reaches = landing || t + h >= target;
+            if !(h > T::zero())
+                || (!reaches && tenth * h.abs() <= t.abs().max(T::min_positive_value()) * eps)
             {
                 return Err(if last_nonfinite {
                     IntegrationError::NonFiniteState { t: f64_of(t) }
@@ -628,13 +646,6 @@ impl<T: Float> Solver<T> {
                     }
                 });
             }
-            let at_stop = next_stop < stops.len();
-            let target = if at_stop { stops[next_stop] } else { t_end };
-            let (h_try, landing) = if t + hundredth * h - target > T::zero() {
-                (target - t, true)
-            } else {
-                (h, false)
-            };
             let mut t_new = if landing { target } else { t + h_try };
             let t_c1 = if landing && at_stop {
                 // Never before the middle of a step that is itself tiny.
@@ -716,7 +727,7 @@ impl<T: Float> Solver<T> {
                     &y,
                     h_try,
                     t_new,
-                )
+                )?
             {
                 let tol = eps * (cst::<T>(4.0) * te.abs() + h_try);
                 if te - t <= tol {
@@ -780,6 +791,7 @@ impl<T: Float> Solver<T> {
                 if ev.m > 0 {
                     if cut {
                         system.events(t, &y, &mut ev.g_prev);
+                        check_events(&ev.g_prev, t)?;
                     } else {
                         ev.g_prev.copy_from_slice(&ev.g_new);
                     }
@@ -804,16 +816,23 @@ impl<T: Float> Solver<T> {
                         restart = true;
                     }
                     if action == EventAction::Stop {
+                        if !y.iter().all(|v| v.is_finite()) {
+                            return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
+                        }
                         return Ok(done(t, y, stats, Termination::Event { index }));
                     }
                 }
                 if restart {
+                    if !y.iter().all(|v| v.is_finite()) {
+                        return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
+                    }
                     system.rhs(t, &y, &mut eng.k[0]);
                     stats.rhs_evals += 1;
                     if !eng.k[0].iter().all(|v| v.is_finite()) {
                         return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
                     }
                     system.events(t, &y, &mut ev.g_prev);
+                    check_events(&ev.g_prev, t)?;
                 }
                 for &(index, _, _) in &ev.found {
                     ev.side[index] = Side::JustHandled;
@@ -905,8 +924,21 @@ impl<T: Float> Solver<T> {
     }
 }
 
+/// The first event function that is NaN, as an error at `t`.
+fn check_events<T: Float>(g: &[T], t: T) -> Result<(), IntegrationError> {
+    match g.iter().position(|v| v.is_nan()) {
+        Some(index) => Err(IntegrationError::NonFiniteEvent {
+            index,
+            t: f64_of(t),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Finds the earliest event root in the accepted step `(t, y) -> (t_new, y_new)` of size
-/// `h`; fills `ev.found` with the events at that time (index order) and returns it.
+/// `h`; fills `ev.found` with the events at that time (index order) and returns it. An
+/// event function that is NaN at the end of the step or anywhere it is evaluated on the
+/// dense output is an error.
 #[allow(clippy::too_many_arguments)]
 fn locate<T: Float, M: Scheme, S: OdeSystem<T> + ?Sized>(
     sys: &S,
@@ -918,9 +950,12 @@ fn locate<T: Float, M: Scheme, S: OdeSystem<T> + ?Sized>(
     y: &[T],
     h: T,
     t_new: T,
-) -> Option<T> {
+) -> Result<Option<T>, IntegrationError> {
     sys.events(t_new, &eng.y_new, &mut ev.g_new);
+    check_events(&ev.g_new, t_new)?;
     ev.found.clear();
+    // The first NaN met on the dense output, if any.
+    let mut nan: Option<(usize, T)> = None;
     let zero = T::zero();
     let ten = cst::<T>(10.0);
     let mut best: Option<T> = None;
@@ -960,6 +995,9 @@ fn locate<T: Float, M: Scheme, S: OdeSystem<T> + ?Sized>(
                     &mut ev.g_tmp,
                     i,
                 );
+                if gp.is_nan() {
+                    nan = nan.or(Some((i, tau)));
+                }
                 if gp != zero && gp.abs() >= ten * r {
                     window = Some((tau, gp));
                     break;
@@ -989,15 +1027,26 @@ fn locate<T: Float, M: Scheme, S: OdeSystem<T> + ?Sized>(
             t_new
         } else {
             let (y_tmp, g_tmp) = (&mut ev.y_tmp, &mut ev.g_tmp);
+            let nan = &mut nan;
             illinois(ta, ga, t_new, g1, |tau| {
-                g_dense(sys, eng, dense_ready, evals, t, y, h, tau, y_tmp, g_tmp, i)
+                let g = g_dense(sys, eng, dense_ready, evals, t, y, h, tau, y_tmp, g_tmp, i);
+                if g.is_nan() {
+                    *nan = nan.or(Some((i, tau)));
+                }
+                g
             })
         };
         ev.found.push((i, root, direction));
         best = Some(best.map_or(root, |b: T| b.min(root)));
     }
-    let best = best?;
+    if let Some((index, tau)) = nan {
+        return Err(IntegrationError::NonFiniteEvent {
+            index,
+            t: f64_of(tau),
+        });
+    }
+    let Some(best) = best else { return Ok(None) };
     let tol = T::epsilon() * (cst::<T>(8.0) * best.abs() + h);
     ev.found.retain(|&(_, r, _)| r <= best + tol);
-    Some(best)
+    Ok(Some(best))
 }

@@ -265,6 +265,21 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         }
     }
 
+    /// Whether an error norm says the step stayed in the domain of `f`: a NaN norm does
+    /// not; an infinite one does if every stage is finite (the weights were tiny against
+    /// the error, as with a tolerance far below the state's scale: a rejection, not a
+    /// failure of `f`).
+    #[inline(always)]
+    fn norm_ok(err: T, ks: &Stages<'_, T>) -> bool {
+        if err.is_finite() {
+            return true;
+        }
+        !err.is_nan()
+            && ks[..M::TAB.n_main]
+                .iter()
+                .all(|kj| kj.iter().all(|v| v.is_finite()))
+    }
+
     /// Computes the main stages of a step of size `h` from `(t, y)` (with `k[0] = f(t, y)`)
     /// and the proposed `y_new`; stages with node 1 are evaluated at `t_c1`. Returns the
     /// error norm (`0` for fixed-step methods) and whether everything stayed finite.
@@ -339,7 +354,7 @@ impl<T: Float, M: Scheme> Engine<T, M> {
                     }
                 }
                 let err = (err / cst(n as f64)).sqrt();
-                (err, finite && err.is_finite())
+                (err, finite && Self::norm_ok(err, &ks))
             }
             ErrorEstimator::Dop853 { e5, bhh } => {
                 // DOP853: the 5th- and 3rd-order estimators, combined.
@@ -369,12 +384,19 @@ impl<T: Float, M: Scheme> Engine<T, M> {
                         Self::sum_sq(y, y_new, rtol, |i| v[i], term)
                     }
                 }
+                if !(err.is_finite() && err2.is_finite()) && !(err.is_nan() || err2.is_nan()) {
+                    // The sums overflowed (weights far below the error): a rejection,
+                    // rather than the NaN of inf / inf below.
+                    return (T::infinity(), finite && Self::norm_ok(T::infinity(), &ks));
+                }
                 let mut deno = err + cst::<T>(0.01) * err2;
                 if deno <= T::zero() {
                     deno = one;
                 }
-                let err = h.abs() * err * (one / (cst::<T>(n as f64) * deno)).sqrt();
-                (err, finite && err.is_finite())
+                // Hairer's |h| err sqrt(1 / (n deno)), written so that a subnormal deno
+                // cannot overflow the reciprocal.
+                let err = h.abs() * err / (cst::<T>(n as f64) * deno).sqrt();
+                (err, finite && Self::norm_ok(err, &ks))
             }
         }
     }

@@ -213,9 +213,18 @@ pub struct Sampler<T = f64> {
 }
 
 impl<T: Float> Sampler<T> {
-    /// Samples at `times`, which should be sorted ascending (unsorted entries are skipped
-    /// once a later time has been sampled).
-    pub fn new(times: Vec<T>) -> Self {
+    /// Samples at `times`, which should be sorted ascending. Entries that are not finite,
+    /// or below an earlier entry, are dropped here; times before the start of the
+    /// integration are skipped when it starts (the dense output is never extrapolated).
+    pub fn new(mut times: Vec<T>) -> Self {
+        let mut last = T::neg_infinity();
+        times.retain(|&t| {
+            let keep = t.is_finite() && t >= last;
+            if keep {
+                last = t;
+            }
+            keep
+        });
         let cap = times.len();
         Sampler {
             wanted: times,
@@ -256,6 +265,9 @@ impl<T: Float> Observer<T> for Sampler<T> {
     }
 
     fn on_step(&mut self, step: &Step<'_, T>) -> Control {
+        while self.next < self.wanted.len() && self.wanted[self.next] < step.t_prev() {
+            self.next += 1;
+        }
         while self.next < self.wanted.len() && self.wanted[self.next] <= step.t() {
             let tau = self.wanted[self.next];
             let mut y = vec![T::zero(); step.y().len()];

@@ -31,7 +31,8 @@ impl Direction {
 /// Only [`dim`](OdeSystem::dim) and [`rhs`](OdeSystem::rhs) are required. The methods are
 /// called from the integrator's inner loop: they must not allocate and cannot fail (write
 /// NaN to signal a state where `f` is undefined; the solver reports
-/// [`NonFiniteState`](crate::IntegrationError::NonFiniteState)).
+/// [`NonFiniteState`](crate::IntegrationError::NonFiniteState); an event function that
+/// is NaN is reported as [`NonFiniteEvent`](crate::IntegrationError::NonFiniteEvent)).
 ///
 /// # Examples
 ///
@@ -71,6 +72,8 @@ pub trait OdeSystem<T: Float = f64> {
 
     /// Writes the event functions `g_i(t, y)` into `g[0..event_count()]`. An event fires
     /// where a `g_i` crosses zero in its [`event_direction`](OdeSystem::event_direction).
+    /// Infinite values count by their sign; NaN is an error
+    /// ([`NonFiniteEvent`](crate::IntegrationError::NonFiniteEvent)).
     fn events(&self, _t: T, _y: &[T], _g: &mut [T]) {}
 
     /// Crossing direction that fires event `index`; [`Direction::Either`] by default.
