@@ -384,7 +384,7 @@ impl<T: Float, M: Scheme> Engine<T, M> {
                         Self::sum_sq(y, y_new, rtol, |i| v[i], term)
                     }
                 }
-                if !(err.is_finite() && err2.is_finite()) && !(err.is_nan() || err2.is_nan()) {
+                if (err.is_infinite() || err2.is_infinite()) && !(err.is_nan() || err2.is_nan()) {
                     // The sums overflowed (weights far below the error): a rejection,
                     // rather than the NaN of inf / inf below.
                     return (T::infinity(), finite && Self::norm_ok(T::infinity(), &ks));
