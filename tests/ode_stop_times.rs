@@ -35,7 +35,7 @@ impl OdeSystem for Switching {
         };
         f[1] = -y[1];
     }
-    fn stop_times(&self, t0: f64, t_end: f64, out: &mut Vec<f64>) {
+    fn stop_times(&self, t0: f64, t_end: f64, _limit: usize, out: &mut Vec<f64>) {
         if self.announce {
             let mut k = t0.ceil();
             while k < t_end {
@@ -153,7 +153,7 @@ impl OdeSystem for Displaced {
         let switch = 0.3 - self.offset_ulps * 0.3 * f64::EPSILON;
         f[0] = if t < switch { 1.0 } else { -2.0 };
     }
-    fn stop_times(&self, _t0: f64, _t_end: f64, out: &mut Vec<f64>) {
+    fn stop_times(&self, _t0: f64, _t_end: f64, _limit: usize, out: &mut Vec<f64>) {
         out.push(0.3);
     }
 }

@@ -249,11 +249,11 @@ fn friction_makes_the_tooth_pair_changes_stop_times() {
             .unwrap()
     };
     let mut none = Vec::new();
-    build(CoulombFriction::none()).stop_times(0.0, 0.01, &mut none);
+    build(CoulombFriction::none()).stop_times(0.0, 0.01, usize::MAX, &mut none);
     assert!(none.is_empty());
     let pair = build(CoulombFriction::paper());
     let mut stops = Vec::new();
-    pair.stop_times(0.0, 0.01, &mut stops);
+    pair.stop_times(0.0, 0.01, usize::MAX, &mut stops);
     // 1000 rpm: a mesh period of 3.16 ms, four zone changes (two per flank) in each.
     assert!(stops.len() >= 12, "{} stops", stops.len());
     let motion = PrescribedMotion::paper();

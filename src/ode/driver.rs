@@ -540,7 +540,8 @@ impl<T: Float> Solver<T> {
 
         // Stop times inside the open span, sorted, without duplicates.
         let mut stops = self.stop_times.clone();
-        system.stop_times(t0, t_end, &mut stops);
+        let limit = stops.len().saturating_add(self.max_steps);
+        system.stop_times(t0, t_end, limit, &mut stops);
         if let Some(bad) = stops.iter().find(|v| !v.is_finite()) {
             return Err(invalid(
                 "stop_times",
@@ -551,6 +552,13 @@ impl<T: Float> Solver<T> {
         stops.retain(|&s| s > t0 && s < t_end);
         stops.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
         stops.dedup();
+        if stops.len() >= self.max_steps {
+            // Each stop time takes a step of its own to land on.
+            return Err(IntegrationError::TooManySteps {
+                t: f64_of(t0),
+                max_steps: self.max_steps,
+            });
+        }
         let mut next_stop = 0usize;
 
         // Events.

@@ -84,7 +84,13 @@ pub trait OdeSystem<T: Float = f64> {
     /// Appends the known discontinuity times of `f` in `(t0, t_end)` to `out`, in any order
     /// (the driver sorts, drops those outside the open span and removes duplicates). The
     /// integrator lands on each exactly and restarts there, never stepping across.
-    fn stop_times(&self, _t0: T, _t_end: T, _out: &mut Vec<T>) {}
+    ///
+    /// `limit` is the solver's step budget: every stop time takes a step of its own, so
+    /// once `out` holds `limit` times the solve fails with
+    /// [`TooManySteps`](crate::IntegrationError::TooManySteps) before its first step, and a
+    /// system with very many switches may stop appending there instead of computing them
+    /// all.
+    fn stop_times(&self, _t0: T, _t_end: T, _limit: usize, _out: &mut Vec<T>) {}
 }
 
 impl<T: Float, S: OdeSystem<T> + ?Sized> OdeSystem<T> for &S {
@@ -103,7 +109,7 @@ impl<T: Float, S: OdeSystem<T> + ?Sized> OdeSystem<T> for &S {
     fn event_direction(&self, index: usize) -> Direction {
         (**self).event_direction(index)
     }
-    fn stop_times(&self, t0: T, t_end: T, out: &mut Vec<T>) {
-        (**self).stop_times(t0, t_end, out)
+    fn stop_times(&self, t0: T, t_end: T, limit: usize, out: &mut Vec<T>) {
+        (**self).stop_times(t0, t_end, limit, out)
     }
 }

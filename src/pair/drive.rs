@@ -28,8 +28,8 @@ impl PrescribedMotion {
     /// excitation frequency `f_e` \[Hz\] and pinion angle `theta_p0` \[rad\] at `t = 0`.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] if a value is not finite, if `A` is negative or if
-    /// `f_e` is not positive.
+    /// [`Error::InvalidParameter`] if a value is not finite, if `A` is negative, if `f_e`
+    /// is not positive, or if `f_e` is so low that the angle ripple `A / w^2` overflows.
     ///
     /// # Examples
     /// ```
@@ -66,6 +66,15 @@ impl PrescribedMotion {
                 "initial_angle",
                 initial_angle,
                 "must be finite",
+            ));
+        }
+        let omega = 2.0 * PI * excitation_frequency;
+        if !(accel_amplitude / (omega * omega)).is_finite() {
+            // The angle's ripple A / w^2 must be a number.
+            return Err(Error::invalid(
+                "excitation_frequency",
+                excitation_frequency,
+                "too low for the amplitude: the angle ripple A / w^2 overflows",
             ));
         }
         Ok(Self {
@@ -132,70 +141,101 @@ impl PrescribedMotion {
     }
 
     /// The times in `(t0, t1)` at which the pinion angle passes `phase + k * period` for
-    /// any integer `k`, appended to `out` in increasing order.
+    /// any integer `k`, appended to `out` in increasing order, until `out` holds `limit`
+    /// times.
     ///
     /// `theta_p(t)` is split into pieces on which it is monotonic (between the zeros of
-    /// `thetadot_p`), and each crossing is found by bisection to the resolution of `t`.
+    /// `thetadot_p`), taken one excitation cycle at a time, and each crossing is found by
+    /// bisection to the resolution of `t`.
     pub(crate) fn crossing_times(
         &self,
         phase: f64,
         period: f64,
         t0: f64,
         t1: f64,
+        limit: usize,
         out: &mut Vec<f64>,
     ) {
-        if !(t1 > t0) || !(period > 0.0) {
+        if !(t1 > t0) || !(period > 0.0) || out.len() >= limit {
             return;
         }
         let w = self.omega;
+        let mut a = t0;
         // Critical points: cos(w t) = Omega w / A.
-        let mut cuts = vec![t0];
-        if self.amplitude > 0.0 {
-            let c = self.mean_speed * w / self.amplitude;
-            if c.abs() < 1.0 {
-                let base = c.acos();
-                let t_cycle = 2.0 * PI / w;
-                let k0 = (t0 / t_cycle).floor() - 1.0;
-                let mut k = k0;
-                loop {
-                    let start = k * t_cycle;
-                    if start > t1 {
-                        break;
-                    }
-                    for r in [base / w, (2.0 * PI - base) / w] {
-                        let tc = start + r;
-                        if tc > t0 && tc < t1 {
-                            cuts.push(tc);
+        let c = self.mean_speed * w / self.amplitude;
+        if self.amplitude > 0.0 && c.abs() < 1.0 {
+            let base = c.acos();
+            let t_cycle = 2.0 * PI / w;
+            let k0 = (t0 / t_cycle).floor() - 1.0;
+            // A counted loop: far from t = 0 (t / t_cycle beyond 2^53) `k + 1 == k`.
+            let cycles = ((t1 - t0) / t_cycle).ceil() + 3.0;
+            let cycles = if cycles.is_finite() { cycles as u64 } else { 0 };
+            for i in 0..cycles {
+                let start = (k0 + i as f64) * t_cycle;
+                if start > t1 {
+                    break;
+                }
+                // base / w < (2 pi - base) / w: the cuts come in increasing order.
+                for r in [base / w, (2.0 * PI - base) / w] {
+                    let tc = start + r;
+                    if tc > a && tc < t1 {
+                        self.piece_crossings(phase, period, (t0, t1), a, tc, limit, out);
+                        a = tc;
+                        if out.len() >= limit {
+                            return;
                         }
                     }
-                    k += 1.0;
                 }
             }
         }
-        cuts.push(t1);
-        cuts.sort_by(f64::total_cmp);
-        for piece in cuts.windows(2) {
-            let (a, b) = (piece[0], piece[1]);
-            let (ta, tb) = (self.angle(a), self.angle(b));
-            let (lo, hi) = if ta <= tb { (ta, tb) } else { (tb, ta) };
-            let k_lo = ((lo - phase) / period).ceil() as i64;
-            let k_hi = ((hi - phase) / period).floor() as i64;
-            let rising = tb >= ta;
-            let mut found: Vec<f64> = Vec::new();
-            for k in k_lo..=k_hi {
-                let target = phase + k as f64 * period;
-                if let Some(t) = self.bisect(target, a, b, rising)
-                    && t > t0
-                    && t < t1
-                {
-                    found.push(t);
-                }
-            }
-            if !rising {
-                found.reverse();
-            }
-            out.extend(found);
+        self.piece_crossings(phase, period, (t0, t1), a, t1, limit, out);
+    }
+
+    /// The crossings of [`crossing_times`](Self::crossing_times) on `[a, b]`, where the
+    /// angle is monotonic, that lie in the open `span`.
+    #[allow(clippy::too_many_arguments)]
+    fn piece_crossings(
+        &self,
+        phase: f64,
+        period: f64,
+        span: (f64, f64),
+        a: f64,
+        b: f64,
+        limit: usize,
+        out: &mut Vec<f64>,
+    ) {
+        let (ta, tb) = (self.angle(a), self.angle(b));
+        let (lo, hi) = if ta <= tb { (ta, tb) } else { (tb, ta) };
+        let (k_lo, k_hi) = (
+            ((lo - phase) / period).ceil(),
+            ((hi - phase) / period).floor(),
+        );
+        if !(k_lo <= k_hi) {
+            return;
         }
+        // At most `limit - len` crossings are wanted; count in f64, since the angle
+        // range can exceed what an integer holds.
+        let room = limit.saturating_sub(out.len()) as f64;
+        let count = (k_hi - k_lo + 1.0).min(room);
+        let rising = tb >= ta;
+        let first = out.len();
+        for j in 0..count as u64 {
+            // From the side the piece starts on, so that a truncated piece keeps its
+            // earliest crossings.
+            let k = if rising {
+                k_lo + j as f64
+            } else {
+                k_hi - j as f64
+            };
+            let target = phase + k * period;
+            if let Some(t) = self.bisect(target, a, b, rising)
+                && t > span.0
+                && t < span.1
+            {
+                out.push(t);
+            }
+        }
+        debug_assert!(out[first..].windows(2).all(|w| w[0] <= w[1]));
     }
 
     /// Solves `theta_p(t) = target` on `[a, b]`, where `theta_p` is monotonic.
@@ -333,7 +373,7 @@ mod tests {
             let m = PrescribedMotion::new(speed, amp, 30.0, 0.01).unwrap();
             let (phase, period) = (0.02, 0.0125);
             let mut out = Vec::new();
-            m.crossing_times(phase, period, 0.0, 0.2, &mut out);
+            m.crossing_times(phase, period, 0.0, 0.2, usize::MAX, &mut out);
             assert!(out.windows(2).all(|w| w[0] < w[1]), "sorted: {out:?}");
             for &t in &out {
                 let r = ((m.angle(t) - phase) / period).round();

@@ -683,11 +683,14 @@ impl OdeSystem<f64> for GearPair {
         Direction::Either
     }
 
-    fn stop_times(&self, t0: f64, t_end: f64, out: &mut Vec<f64>) {
+    /// The stiffness jumps (and, with friction, tooth-pair entries and exits) under
+    /// prescribed motion, in time order per jump phase, computed only until `out` holds
+    /// `limit` times (the solve would need more steps than its budget).
+    fn stop_times(&self, t0: f64, t_end: f64, limit: usize, out: &mut Vec<f64>) {
         if let PinionDrive::Prescribed(m) = &self.drive {
             for jumps in &self.jumps {
                 for &phase in jumps {
-                    m.crossing_times(phase, self.period, t0, t_end, out);
+                    m.crossing_times(phase, self.period, t0, t_end, limit, out);
                 }
             }
         }

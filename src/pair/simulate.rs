@@ -236,8 +236,8 @@ impl OdeSystem<f64> for WithoutEvents<'_> {
     fn event_direction(&self, index: usize) -> Direction {
         self.pair.event_direction(index + self.skip)
     }
-    fn stop_times(&self, t0: f64, t_end: f64, out: &mut Vec<f64>) {
-        self.pair.stop_times(t0, t_end, out)
+    fn stop_times(&self, t0: f64, t_end: f64, limit: usize, out: &mut Vec<f64>) {
+        self.pair.stop_times(t0, t_end, limit, out)
     }
 }
 
