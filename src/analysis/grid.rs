@@ -6,7 +6,8 @@ use crate::{Error, Result};
 ///
 /// Points are stored flat and come back as `&[f64]` with one value per axis, in the order
 /// the axes were added, in row-major order: the last axis varies fastest. A grid without
-/// axes, or with an empty axis, has no points.
+/// axes, or with an empty axis, has no points; a grid has at most [`Grid::MAX_POINTS`]
+/// points ([`Grid::try_axis`] refuses an axis that would make it larger).
 ///
 /// # Examples
 ///
@@ -40,23 +41,88 @@ impl Grid {
         Self::default()
     }
 
+    /// Most points a grid may have: 2^24 = 16 777 216.
+    ///
+    /// The points are stored (one `f64` per axis each), so a larger product of axis lengths
+    /// would take gigabytes; a sweep over that many points is out of reach anyway.
+    pub const MAX_POINTS: usize = 1 << 24;
+
     /// Adds an axis named `name` with the given values (as the new fastest-varying axis).
+    ///
+    /// The infallible form of [`try_axis`](Self::try_axis), for grids whose size is known
+    /// to be reasonable; use [`try_axis`](Self::try_axis) for axes from user input.
     ///
     /// # Panics
     ///
-    /// If the grid already has an axis named `name` (a programming error: the name would
-    /// be ambiguous in [`axis_values`](Self::axis_values)).
+    /// If [`try_axis`](Self::try_axis) would return an error: the grid already has an axis
+    /// named `name` (the name would be ambiguous in [`axis_values`](Self::axis_values)), or
+    /// the grid would have more than [`Grid::MAX_POINTS`] points. Both are programming
+    /// errors; the panic happens before anything is allocated for the points.
     #[must_use]
-    pub fn axis(mut self, name: impl Into<String>, values: Vec<f64>) -> Self {
+    pub fn axis(self, name: impl Into<String>, values: Vec<f64>) -> Self {
+        match self.try_axis(name, values) {
+            Ok(grid) => grid,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Adds an axis named `name` with the given values (as the new fastest-varying axis),
+    /// or says why it cannot.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use geardyn::analysis::Grid;
+    ///
+    /// # fn main() -> geardyn::Result<()> {
+    /// let grid = Grid::new().try_axis("f_e", vec![30.0, 60.0])?;
+    /// assert!(grid.clone().try_axis("f_e", vec![1.0]).is_err()); // name taken
+    /// let big = vec![0.0; 1 << 13];
+    /// let grid = grid.try_axis("a", big.clone())?; // 2^14 points
+    /// assert!(grid.try_axis("b", big).is_err()); // 2^27 > Grid::MAX_POINTS
+    /// # Ok(())
+    /// # }
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming
+    /// - `name` (with the index of the existing axis as the value) if the grid already has
+    ///   an axis of that name;
+    /// - `values` (with the number of values as the value) if the grid would have more than
+    ///   [`Grid::MAX_POINTS`] points (the product of the axis lengths, checked for
+    ///   overflow). The grid is unchanged by a failed call; it is consumed, though, so clone
+    ///   it first to keep it.
+    pub fn try_axis(mut self, name: impl Into<String>, values: Vec<f64>) -> Result<Self> {
         let name = name.into();
-        assert!(
-            !self.names.contains(&name),
-            "grid axis `{name}` is already defined"
-        );
+        if let Some(i) = self.axis_index(&name) {
+            return Err(Error::invalid(
+                "name",
+                i as f64,
+                format!("grid axis `{name}` is already defined (axis {i})"),
+            ));
+        }
+        let len = if self.axes.is_empty() {
+            Some(values.len())
+        } else {
+            self.len().checked_mul(values.len())
+        };
+        if !len.is_some_and(|len| len <= Self::MAX_POINTS) {
+            return Err(Error::invalid(
+                "values",
+                values.len() as f64,
+                format!(
+                    "an axis `{name}` of this length on a grid of shape {:?} gives more than \
+                     Grid::MAX_POINTS = {} points",
+                    self.shape(),
+                    Self::MAX_POINTS
+                ),
+            ));
+        }
         self.names.push(name);
         self.axes.push(values);
         self.points = self.build_points();
-        self
+        Ok(self)
     }
 
     fn build_points(&self) -> Vec<f64> {
@@ -77,7 +143,8 @@ impl Grid {
         points
     }
 
-    /// Number of points: the product of the axis lengths (0 without axes).
+    /// Number of points: the product of the axis lengths (0 without axes), at most
+    /// [`Grid::MAX_POINTS`].
     pub fn len(&self) -> usize {
         if self.axes.is_empty() {
             0
