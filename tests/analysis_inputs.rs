@@ -54,3 +54,92 @@ fn the_infallible_axis_panics_on_an_oversized_grid_instead_of_aborting() {
         .axis("b", axis.clone())
         .axis("c", axis);
 }
+
+mod spacing {
+    use super::invalid;
+    use geardyn::analysis::{linspace, logspace, poincare_times};
+
+    fn assert_monotone_between(v: &[f64], start: f64, end: f64) {
+        assert_eq!((v[0], v[v.len() - 1]), (start, end));
+        let (lo, hi) = (start.min(end), start.max(end));
+        for w in v.windows(2) {
+            assert!(w[0].is_finite() && w[1].is_finite(), "{v:?}");
+            if start <= end {
+                assert!(w[0] <= w[1], "{v:?}");
+            } else {
+                assert!(w[0] >= w[1], "{v:?}");
+            }
+        }
+        assert!(v.iter().all(|x| (lo..=hi).contains(x)), "{v:?}");
+    }
+
+    #[test]
+    fn linspace_over_the_whole_range_does_not_overflow() {
+        let m = f64::MAX;
+        assert_eq!(linspace(-m, m, 3).unwrap(), vec![-m, 0.0, m]);
+        assert_eq!(linspace(m, -m, 3).unwrap(), vec![m, 0.0, -m]);
+        let v = linspace(-m, m, 5).unwrap();
+        for (x, expected) in v.iter().zip([-m, -0.5 * m, 0.0, 0.5 * m, m]) {
+            assert!((x - expected).abs() <= 4.0 * f64::EPSILON * m, "{v:?}");
+        }
+        for n in [2, 3, 4, 7, 100, 1001] {
+            assert_monotone_between(&linspace(-m, m, n).unwrap(), -m, m);
+            assert_monotone_between(&linspace(m, -m, n).unwrap(), m, -m);
+            assert_monotone_between(&linspace(m, m, n).unwrap(), m, m);
+            assert_monotone_between(&linspace(-m, -0.5 * m, n).unwrap(), -m, -0.5 * m);
+            assert_monotone_between(&linspace(0.1, 0.7, n).unwrap(), 0.1, 0.7);
+        }
+        // Ordinary spans keep their closed form.
+        assert_eq!(
+            linspace(0.0, 1.0, 5).unwrap(),
+            vec![0.0, 0.25, 0.5, 0.75, 1.0]
+        );
+    }
+
+    #[test]
+    fn logspace_at_the_limits_of_the_range_stays_finite_and_positive() {
+        let ends = [
+            (f64::MIN_POSITIVE, f64::MAX),
+            (f64::MAX, f64::MIN_POSITIVE),
+            (5e-324, f64::MAX),
+            (f64::MAX, f64::MAX),
+            (1.0, 1e4),
+        ];
+        for (a, b) in ends {
+            for n in [2, 3, 10, 257] {
+                let v = logspace(a, b, n).unwrap();
+                assert_monotone_between(&v, a, b);
+                assert!(v.iter().all(|&x| x > 0.0), "{v:?}");
+            }
+        }
+        // Closed form: 10^-300 .. 10^300 in steps of 10^100.
+        let v = logspace(1e-300, 1e300, 7).unwrap();
+        for (k, x) in v.iter().enumerate() {
+            let expected = 10f64.powi(100 * k as i32 - 300);
+            assert!((x / expected - 1.0).abs() < 1e-12, "{x} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn poincare_times_below_the_time_resolution_are_errors() {
+        // At t = 1e16 the f64 spacing is 2 s: a 0.5 s period cannot be represented.
+        assert_eq!(
+            invalid(poincare_times(1e16, 0.5, 1e16 + 4.0)),
+            ("period", 0.5)
+        );
+        assert_eq!(
+            invalid(poincare_times(-1e16 - 4.0, 0.5, -1e16)),
+            ("period", 0.5)
+        );
+        // Just above the resolution the times are distinct and exact: 2 s steps at 1e16.
+        let t = poincare_times(1e16, 2.0, 1e16 + 8.0).unwrap();
+        assert_eq!(
+            t,
+            vec![1e16, 1e16 + 2.0, 1e16 + 4.0, 1e16 + 6.0, 1e16 + 8.0]
+        );
+        let t = poincare_times(1e6, 1e-9, 1e6 + 1e-6).unwrap();
+        assert!(t.windows(2).all(|w| w[1] > w[0]));
+        // A single time has no successor to collide with.
+        assert_eq!(poincare_times(1e16, 0.5, 1e16).unwrap(), vec![1e16]);
+    }
+}

@@ -107,7 +107,7 @@ impl Grid {
         } else {
             self.len().checked_mul(values.len())
         };
-        if !len.is_some_and(|len| len <= Self::MAX_POINTS) {
+        if len.is_none_or(|len| len > Self::MAX_POINTS) {
             return Err(Error::invalid(
                 "values",
                 values.len() as f64,
@@ -224,13 +224,17 @@ fn check_finite(name: &'static str, value: f64) -> Result<()> {
 }
 
 /// `n` evenly spaced values from `start` to `end`, both included (`[start]` for `n = 1`,
-/// empty for `n = 0`). The last value is `end` exactly.
+/// empty for `n = 0`). The first value is `start` and the last `end` exactly; the values
+/// in between are finite and monotone (non-decreasing for `start <= end`, non-increasing
+/// otherwise) and lie between the two, even when `end - start` overflows (as for
+/// `linspace(-f64::MAX, f64::MAX, n)`).
 ///
 /// # Examples
 ///
 /// ```
 /// # fn main() -> geardyn::Result<()> {
 /// assert_eq!(geardyn::analysis::linspace(0.0, 1.0, 5)?, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+/// assert_eq!(geardyn::analysis::linspace(-f64::MAX, f64::MAX, 3)?, vec![-f64::MAX, 0.0, f64::MAX]);
 /// # Ok(())
 /// # }
 /// ```
@@ -245,13 +249,31 @@ pub fn linspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
         0 => Vec::new(),
         1 => vec![start],
         _ => {
-            let step = (end - start) / (n - 1) as f64;
+            let intervals = (n - 1) as f64;
+            // `start + i * step` is monotone in `i` (rounding is monotone). When the span
+            // `end - start` overflows, both ends are halved first and the half step is added
+            // twice: each half span is at most `f64::MAX`.
+            let span = end - start;
+            let (step, repeats) = if span.is_finite() {
+                (span / intervals, 1.0)
+            } else {
+                ((0.5 * end - 0.5 * start) / intervals, 2.0)
+            };
+            let (lo, hi) = (start.min(end), start.max(end));
             (0..n)
-                .map(|i| {
-                    if i == n - 1 {
-                        end
-                    } else {
-                        start + i as f64 * step
+                .map(|i| match i {
+                    0 => start,
+                    i if i == n - 1 => end,
+                    _ => {
+                        let offset = i as f64 * step;
+                        let value = if repeats == 1.0 {
+                            start + offset
+                        } else {
+                            start + offset + offset
+                        };
+                        // Rounding may step a hair past `end`; keep the values between
+                        // the ends so that they stay monotone up to the exact last one.
+                        value.clamp(lo, hi)
                     }
                 })
                 .collect()
@@ -261,7 +283,10 @@ pub fn linspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
 
 /// `n` geometrically spaced values from `start` to `end`, both included and both positive
 /// (evenly spaced on a log axis; `[start]` for `n = 1`, empty for `n = 0`). Unlike NumPy's
-/// `logspace` the arguments are the end values, not their exponents.
+/// `logspace` the arguments are the end values, not their exponents. The first and last
+/// values are `start` and `end` exactly, and the values in between are monotone and lie
+/// between the two (so they stay finite and positive even for ends at the limits of the
+/// `f64` range, such as `logspace(f64::MIN_POSITIVE, f64::MAX, n)`).
 ///
 /// # Examples
 ///
@@ -288,13 +313,16 @@ pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
     }
     let exponents = linspace(start.ln(), end.ln(), n)?;
     let last = exponents.len().saturating_sub(1);
+    let (lo, hi) = (start.min(end), start.max(end));
     Ok(exponents
         .into_iter()
         .enumerate()
         .map(|(i, e)| match i {
             0 => start,
             i if i == last => end,
-            _ => e.exp(),
+            // The rounded logarithm of an end near the limits of the range can make `exp`
+            // overflow or underflow; clamping keeps the values in `[lo, hi]`.
+            _ => e.exp().clamp(lo, hi),
         })
         .collect())
 }
@@ -322,7 +350,12 @@ pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
 ///
 /// # Errors
 ///
-/// [`Error::InvalidParameter`] naming `period` if it is not positive and finite,
+/// [`Error::InvalidParameter`] naming `period` if it is not positive and finite, if it
+/// gives more than 1e9 times, or if it is too fine for the floating-point resolution of
+/// the times: when there are at least two times and `period` is below
+/// `f64::EPSILON / 2` times the larger of `|t_transient|` and `|t_end|` (half the spacing
+/// of the `f64` values there, at least), or when two consecutive times round to the same
+/// value (as for `poincare_times(1e16, 0.5, 1e16 + 4.0)`, where `t` is resolved to 2 s);
 /// `t_transient` or `t_end` if one is not finite. `t_end < t_transient` gives no times.
 pub fn poincare_times(t_transient: f64, period: f64, t_end: f64) -> Result<Vec<f64>> {
     check_finite("t_transient", t_transient)?;
@@ -345,9 +378,32 @@ pub fn poincare_times(t_transient: f64, period: f64, t_end: f64) -> Result<Vec<f
             format!("gives more than 1e9 sample times up to t_end = {t_end} [s]"),
         ));
     }
-    Ok((0..=count as usize)
+    // The spacing of the `f64` values near the largest time is at least `resolution`; a
+    // period below it cannot separate consecutive times there (or only by rounding them a
+    // whole spacing apart), so refuse that before allocating, and check the rounded times
+    // themselves for the cases close to it.
+    let t_max = t_transient.abs().max(t_end.abs());
+    let resolution = 0.5 * t_max * f64::EPSILON;
+    let too_fine = || {
+        Error::invalid(
+            "period",
+            period,
+            format!(
+                "below the time resolution (f64 spacing at least {resolution:e} s near t = {t_max} s): \
+                 consecutive sample times would not be strictly increasing"
+            ),
+        )
+    };
+    if count >= 1.0 && period < resolution {
+        return Err(too_fine());
+    }
+    let times: Vec<f64> = (0..=count as usize)
         .map(|k| t_transient + k as f64 * period)
-        .collect())
+        .collect();
+    if times.windows(2).any(|w| !(w[1] > w[0])) {
+        return Err(too_fine());
+    }
+    Ok(times)
 }
 
 #[cfg(test)]
