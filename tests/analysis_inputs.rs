@@ -143,3 +143,64 @@ mod spacing {
         assert_eq!(poincare_times(1e16, 0.5, 1e16).unwrap(), vec![1e16]);
     }
 }
+
+mod section {
+    use super::invalid;
+    use geardyn::analysis::{MAX_SECTION_DURATION, poincare_samples};
+    use geardyn::{GearPair, MAX_SAMPLES, Simulation};
+
+    #[test]
+    fn huge_period_counts_are_errors_before_any_allocation() {
+        let p = GearPair::table1();
+        let sim = Simulation::new(1.0);
+        assert_eq!(
+            invalid(poincare_samples(&p, &sim, 30.0, 0, usize::MAX)),
+            ("periods", usize::MAX as f64)
+        );
+        assert_eq!(
+            invalid(poincare_samples(&p, &sim, 30.0, 0, 1 << 40)),
+            ("periods", (1u64 << 40) as f64)
+        );
+        assert_eq!(
+            invalid(poincare_samples(&p, &sim, 30.0, 1 << 40, 1)),
+            ("transient_periods", (1u64 << 40) as f64)
+        );
+        let limit = MAX_SAMPLES as usize;
+        assert_eq!(
+            invalid(poincare_samples(&p, &sim, 30.0, limit, 1)).0,
+            "transient_periods"
+        );
+        // Within MAX_SAMPLES but longer than MAX_SECTION_DURATION at 30 Hz.
+        assert_eq!(
+            invalid(poincare_samples(&p, &sim, 30.0, 0, 100_000_000)),
+            ("periods", 1e8)
+        );
+        assert_eq!(
+            invalid(poincare_samples(&p, &sim, 30.0, 100_000_000, 1)),
+            ("transient_periods", 1e8)
+        );
+    }
+
+    #[test]
+    fn excitation_frequencies_with_an_absurd_span_are_errors_not_hangs() {
+        let p = GearPair::table1();
+        let sim = Simulation::new(1.0);
+        for f_e in [1e-300, 5e-324, 1e-7, 0.99 / MAX_SECTION_DURATION] {
+            assert_eq!(
+                invalid(poincare_samples(&p, &sim, f_e, 0, 1)),
+                ("excitation_frequency", f_e)
+            );
+        }
+        // A start time where the run's span is below the resolution of t.
+        assert_eq!(
+            invalid(poincare_samples(
+                &p,
+                &sim.clone().t_start(1e300),
+                30.0,
+                0,
+                1
+            )),
+            ("t_start", 1e300)
+        );
+    }
+}

@@ -13,7 +13,7 @@
 //! | [`sweep`], [`Parallelism`] | run a closure over a list of parameter points, sequentially or on a local thread pool |
 //! | [`Grid`], [`linspace`], [`logspace`] | cartesian parameter grids |
 //! | [`poincare_times`] | once-per-period sample times for Poincaré sections and bifurcation diagrams |
-//! | [`poincare_section`], [`poincare_samples`] | a gear pair's DTE (or whole sample) once per excitation period after a transient, streamed |
+//! | [`poincare_section`], [`poincare_samples`], [`MAX_SECTION_DURATION`] | a gear pair's DTE (or whole sample) once per excitation period after a transient, streamed; the longest run they start |
 //! | [`rattle_metrics`], [`sweep_grid`] | a pair's rattle metrics without keeping its samples; a closure over every point of a [`Grid`] |
 //!
 //! # Examples
@@ -50,7 +50,9 @@ mod window;
 
 pub use grid::{Grid, linspace, logspace, poincare_times};
 pub use metrics::{RattleAccumulator, RattleMetrics, impact_mass};
-pub use pair_sweep::{poincare_samples, poincare_section, rattle_metrics, sweep_grid};
+pub use pair_sweep::{
+    MAX_SECTION_DURATION, poincare_samples, poincare_section, rattle_metrics, sweep_grid,
+};
 pub use rattle::rattle_threshold;
 pub use spectrum::{Peak, Spectrum, SpectrumAnalyzer, amplitude_spectrum};
 pub use sweep::{Parallelism, sweep};

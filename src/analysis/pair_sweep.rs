@@ -2,7 +2,22 @@
 
 use super::metrics::{RattleAccumulator, RattleMetrics};
 use super::{Grid, Parallelism, sweep};
-use crate::{Error, GearPair, ResponseObserver, Result, Sample, Simulation};
+use crate::{Error, GearPair, MAX_SAMPLES, ResponseObserver, Result, Sample, Simulation};
+
+/// Longest run [`poincare_samples`] starts \[s\]: `1e6` s, about 11.6 days of simulated time.
+///
+/// A gear mesh has to be integrated in steps shorter than its mesh period (milliseconds
+/// at ordinary speeds; the integrator also stops at every stiffness jump, twice or more
+/// per mesh period), so the default budget of 1e7 steps covers seconds to minutes of
+/// simulated time, and even a budget of 1e9 steps of a millisecond each would cover
+/// only a million seconds. Longer runs, from an excitation frequency far below any mesh
+/// frequency or from an absurd period count, cannot finish; they are refused up front
+/// instead of running into the step budget (or, for a span near `f64::MAX`, beyond the
+/// range of `t`).
+pub const MAX_SECTION_DURATION: f64 = 1e6;
+
+/// Samples reserved up front by [`poincare_samples`]; more are added as they arrive.
+const RESERVE: usize = 4096;
 
 /// The pair's state once per excitation period after a transient: a Poincaré section.
 ///
@@ -20,9 +35,21 @@ use crate::{Error, GearPair, ResponseObserver, Result, Sample, Simulation};
 /// excitation phase.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] naming `excitation_frequency` if it is not finite and
-/// positive, `periods` if it is 0, `transient_periods` if the period count overflows;
-/// and every error of [`GearPair::simulate_with`].
+/// [`Error::InvalidParameter`] naming
+/// - `excitation_frequency` if it is not finite and positive, or if a single period
+///   `1 / f_e` is longer than [`MAX_SECTION_DURATION`];
+/// - `periods` if it is 0, if it exceeds [`MAX_SAMPLES`] (the simulation's own limit on
+///   the samples of a run, one per period here), or if `periods / f_e` is longer than
+///   [`MAX_SECTION_DURATION`];
+/// - `transient_periods` likewise, when `transient_periods + periods` overflows, exceeds
+///   [`MAX_SAMPLES`] or lasts longer than [`MAX_SECTION_DURATION`] while `periods` alone
+///   does not;
+/// - `t_start` if the end time `t_0 + (transient_periods + periods) / f_e` of the run is
+///   not finite or not after `t_0` (a start time so large that the run's span is below
+///   the resolution of `t`);
+///
+/// and every error of [`GearPair::simulate_with`]. All of these are checked before
+/// anything is simulated or allocated.
 ///
 /// # Examples
 /// ```
@@ -66,15 +93,64 @@ pub fn poincare_samples(
             "transient_periods + periods overflows",
         )
     })?;
-    let t0 = simulation.start();
+    if periods as f64 > MAX_SAMPLES {
+        return Err(Error::invalid(
+            "periods",
+            periods as f64,
+            format!("at most MAX_SAMPLES = {MAX_SAMPLES:e} periods (one sample each)"),
+        ));
+    }
+    if total as f64 > MAX_SAMPLES {
+        return Err(Error::invalid(
+            "transient_periods",
+            transient_periods as f64,
+            format!(
+                "transient_periods + periods = {total} is more than MAX_SAMPLES = \
+                 {MAX_SAMPLES:e} periods (one sample each)"
+            ),
+        ));
+    }
+    let too_long = |name: &'static str, value: f64, span: f64| {
+        Error::invalid(
+            name,
+            value,
+            format!(
+                "the run would last {span:e} s at f_e = {f_e} Hz, more than \
+                 MAX_SECTION_DURATION = {MAX_SECTION_DURATION:e} s"
+            ),
+        )
+    };
+    if !(1.0 / f_e <= MAX_SECTION_DURATION) {
+        return Err(too_long("excitation_frequency", f_e, 1.0 / f_e));
+    }
+    if !(periods as f64 / f_e <= MAX_SECTION_DURATION) {
+        return Err(too_long("periods", periods as f64, periods as f64 / f_e));
+    }
     // A millionth of a period past the last section time, so that rounding in the
     // sample-time arithmetic cannot drop the last point.
-    let t_end = t0 + (total as f64 + 1e-6) / f_e;
+    let span = (total as f64 + 1e-6) / f_e;
+    if !(span <= MAX_SECTION_DURATION) {
+        return Err(too_long(
+            "transient_periods",
+            transient_periods as f64,
+            span,
+        ));
+    }
+    let t0 = simulation.start();
+    let t_end = t0 + span;
+    if t0.is_finite() && !(t_end.is_finite() && t_end > t0) {
+        return Err(Error::invalid(
+            "t_start",
+            t0,
+            format!("the run's span of {span:e} s is below the resolution of t here"),
+        ));
+    }
     let sim = simulation.clone().sample_rate(f_e).t_end(t_end);
     let mut keep = Section {
         skip: transient_periods + 1,
         seen: 0,
-        points: Vec::with_capacity(periods),
+        // The samples arrive one by one; reserve only a bounded number up front.
+        points: Vec::with_capacity(periods.min(RESERVE)),
         max: periods,
     };
     pair.simulate_with(&sim, &mut keep)?;
