@@ -204,3 +204,42 @@ mod section {
         );
     }
 }
+
+mod spectrum {
+    use super::invalid;
+    use geardyn::analysis::{SpectrumAnalyzer, Window, amplitude_spectrum};
+
+    const SIGNAL: [f64; 8] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0];
+
+    #[test]
+    fn frequencies_near_the_largest_sample_rate_are_finite() {
+        let s = amplitude_spectrum(&SIGNAL, 1e308, Window::Hann, false).unwrap();
+        assert_eq!(s.resolution(), 1.25e307);
+        assert_eq!(s.frequencies(), &[0.0, 1.25e307, 2.5e307, 3.75e307, 5e307]);
+        let s = SpectrumAnalyzer::new()
+            .analyze(&SIGNAL[..7], f64::MAX)
+            .unwrap();
+        assert!(s.frequencies().iter().all(|f| f.is_finite()));
+        assert!(s.frequencies().windows(2).all(|w| w[1] > w[0]));
+        assert_eq!(s.frequencies()[3], 3.0 * (f64::MAX / 7.0));
+    }
+
+    #[test]
+    fn sample_rates_with_a_vanishing_resolution_are_errors() {
+        for fs in [5e-324, 1e-310, 8.0 * f64::MIN_POSITIVE * 0.99] {
+            assert_eq!(
+                invalid(amplitude_spectrum(&SIGNAL, fs, Window::Hann, false)),
+                ("sample_rate", fs)
+            );
+            assert_eq!(
+                invalid(SpectrumAnalyzer::new().analyze(&SIGNAL, fs)),
+                ("sample_rate", fs)
+            );
+        }
+        // The smallest normal resolution is fine.
+        let fs = 8.0 * f64::MIN_POSITIVE;
+        let s = amplitude_spectrum(&SIGNAL, fs, Window::Hann, false).unwrap();
+        assert_eq!(s.frequencies()[1], f64::MIN_POSITIVE);
+        assert_eq!(s.frequencies()[4], 0.5 * fs);
+    }
+}

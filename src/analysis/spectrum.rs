@@ -158,7 +158,10 @@ impl SpectrumAnalyzer {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] naming
-    /// - `sample_rate` if it is not positive and finite;
+    /// - `sample_rate` if it is not positive and finite, or if the resolution
+    ///   `sample_rate / N` is below the smallest normal `f64` (`f64::MIN_POSITIVE`; below
+    ///   it the bin frequencies lose their precision and round to 0, as for
+    ///   `sample_rate = 5e-324`);
     /// - `signal` (with its length as the value) if it has fewer than 2 samples;
     /// - `signal` (with the sample as the value) if a sample is NaN or infinite, or if the
     ///   samples are so large that the transform overflows.
@@ -176,6 +179,19 @@ impl SpectrumAnalyzer {
                 "signal",
                 len as f64,
                 "a spectrum needs at least 2 samples",
+            ));
+        }
+        // The bin frequencies are `k * resolution`, at most `sample_rate / 2`: finite for a
+        // finite rate, but only meaningful for a normal resolution.
+        let resolution = sample_rate / len as f64;
+        if !(resolution >= f64::MIN_POSITIVE) {
+            return Err(Error::invalid(
+                "sample_rate",
+                sample_rate,
+                format!(
+                    "the resolution sample_rate / {len} = {resolution:e} Hz is below the \
+                     smallest normal f64"
+                ),
             ));
         }
         if let Some((i, &x)) = signal.iter().enumerate().find(|(_, x)| !x.is_finite()) {
@@ -220,13 +236,14 @@ impl SpectrumAnalyzer {
                 "samples too large: the transform overflows",
             ));
         }
-        let resolution = sample_rate / len as f64;
+        // `k * (f_s / N)`, not `k * f_s / N`: the product `k * f_s` overflows for rates
+        // near `f64::MAX`.
         let frequencies = (0..amplitudes.len())
             .map(|k| {
                 if Some(k) == nyquist {
                     0.5 * sample_rate
                 } else {
-                    k as f64 * sample_rate / len as f64
+                    k as f64 * resolution
                 }
             })
             .collect();
