@@ -243,3 +243,90 @@ mod spectrum {
         assert_eq!(s.frequencies()[4], 0.5 * fs);
     }
 }
+
+mod rattle {
+    use super::invalid;
+    use geardyn::analysis::{RattleAccumulator, RattleMetrics};
+    use geardyn::{Flank, GearPair, Impact, Response, ResponseObserver, Sample};
+
+    fn base_sample() -> Sample {
+        let pair = GearPair::table1();
+        pair.sample(0.0, &pair.initial_state())
+    }
+
+    /// 11 samples at 1 kHz with two impacts; `edit` changes them.
+    fn response(edit: impl Fn(&mut Response)) -> Response {
+        let mut r = Response::default();
+        let mut s = base_sample();
+        for i in 0..=10 {
+            s.t = i as f64 * 1e-3;
+            r.push(&s);
+        }
+        r.impacts = vec![
+            Impact {
+                t: 0.002,
+                flank: Flank::Drive,
+                velocity: 0.02,
+            },
+            Impact {
+                t: 0.005,
+                flank: Flank::Coast,
+                velocity: -0.04,
+            },
+        ];
+        edit(&mut r);
+        r
+    }
+
+    #[test]
+    fn non_finite_impacts_and_samples_are_errors_naming_the_field() {
+        let ok = RattleMetrics::new(&response(|_| {}), 2.0, 30.0, 0.0).unwrap();
+        assert_eq!(
+            ok.impact_energy,
+            [0.5 * 2.0 * 0.02 * 0.02, 0.5 * 2.0 * 0.04 * 0.04]
+        );
+        type Edit = fn(&mut Response);
+        let cases: [(&str, Edit); 8] = [
+            ("impact.velocity", |r| r.impacts[1].velocity = f64::NAN),
+            ("impact.velocity", |r| r.impacts[0].velocity = f64::INFINITY),
+            ("impact.velocity", |r| r.impacts[0].velocity = 1e200),
+            ("impact.t", |r| r.impacts[0].t = f64::NAN),
+            ("sample.t", |r| r.t[3] = f64::NAN),
+            ("sample.alpha_g", |r| r.alpha_g[4] = f64::NAN),
+            ("sample.force_coast", |r| {
+                r.force_coast[0] = f64::NEG_INFINITY
+            }),
+            ("sample.bearing_force_gear", |r| {
+                r.bearing_force_gear[10] = 1e300
+            }),
+        ];
+        for (expected, edit) in cases {
+            let r = response(edit);
+            assert_eq!(invalid(RattleMetrics::new(&r, 2.0, 30.0, 0.0)).0, expected);
+        }
+        // A NaN velocity outside the window does not count, nor does it poison the result.
+        let early = response(|r| r.impacts[0].velocity = f64::NAN);
+        let m = RattleMetrics::new(&early, 2.0, 30.0, 0.003).unwrap();
+        assert_eq!(m.impacts, [0, 1]);
+        assert_eq!(m.mean_impact_velocity, [0.0, 0.04]);
+    }
+
+    #[test]
+    fn the_accumulator_reports_the_first_invalid_input_at_finish() {
+        let mut acc = RattleAccumulator::new(1.0, 30.0, 0.0).unwrap();
+        let mut s = base_sample();
+        acc.on_sample(&s);
+        acc.on_impact(&Impact {
+            t: 0.001,
+            flank: Flank::Drive,
+            velocity: f64::NAN,
+        });
+        s.t = 0.002;
+        s.alpha_g = f64::NAN;
+        acc.on_sample(&s);
+        assert_eq!(invalid(acc.finish()).0, "impact.velocity");
+        let mut acc = RattleAccumulator::new(1.0, 30.0, 0.0).unwrap();
+        acc.on_sample(&s);
+        assert_eq!(invalid(acc.finish()).0, "sample.alpha_g");
+    }
+}

@@ -81,7 +81,12 @@ impl RattleMetrics {
     /// # Errors
     /// [`Error::InvalidParameter`] if `impact_mass` or `excitation_frequency` is not finite
     /// and positive, if `t_from` is NaN, if the response's sample columns have different
-    /// lengths, or if no sample lies at or after `t_from`.
+    /// lengths, or if no sample lies at or after `t_from`; and the errors of
+    /// [`RattleAccumulator::finish`] for non-finite or overflowing data: a time that is not
+    /// finite (`sample.t`, `impact.t`), a non-finite or overflowing impact velocity
+    /// (`impact.velocity`), or a non-finite or overflowing sample value in the window
+    /// (`sample.alpha_g`, `sample.force_drive`, `sample.force_coast`,
+    /// `sample.bearing_force_pinion`, `sample.bearing_force_gear`).
     ///
     /// # Examples
     /// ```
@@ -239,6 +244,9 @@ pub(crate) fn excitation_frequency(pair: &GearPair) -> Result<f64> {
 /// Pass it to [`GearPair::simulate_with`] to get a long run's metrics without keeping its
 /// samples, then call [`RattleAccumulator::finish`]. Samples must arrive in time order;
 /// impacts in time order among themselves (not necessarily interleaved with the samples).
+/// A non-finite time, impact velocity or sample value cannot be reported when it arrives
+/// (the [`ResponseObserver`] callbacks return nothing): the accumulator keeps the first
+/// one and [`finish`](Self::finish) returns it as an error, so no NaN reaches the metrics.
 ///
 /// # Examples
 /// ```
@@ -272,6 +280,18 @@ pub struct RattleAccumulator {
     velocity_max: [f64; 2],
     energy: [f64; 2],
     sequences: Vec<(Flank, usize)>,
+    samples_seen: usize,
+    impacts_seen: usize,
+    invalid: Option<Invalid>,
+}
+
+/// The first non-finite input an accumulator received, reported by
+/// [`RattleAccumulator::finish`].
+#[derive(Debug, Clone, PartialEq)]
+struct Invalid {
+    name: &'static str,
+    value: f64,
+    reason: String,
 }
 
 impl RattleAccumulator {
@@ -316,6 +336,9 @@ impl RattleAccumulator {
             velocity_max: [0.0; 2],
             energy: [0.0; 2],
             sequences: Vec::new(),
+            samples_seen: 0,
+            impacts_seen: 0,
+            invalid: None,
         })
     }
 
@@ -329,11 +352,40 @@ impl RattleAccumulator {
         Self::new(impact_mass(pair), excitation_frequency(pair)?, t_from)
     }
 
+    /// Keeps the first invalid input for [`finish`](Self::finish) (the observer callbacks
+    /// cannot return errors).
+    fn reject(&mut self, name: &'static str, value: f64, reason: String) {
+        if self.invalid.is_none() {
+            self.invalid = Some(Invalid {
+                name,
+                value,
+                reason,
+            });
+        }
+    }
+
     /// The metrics of everything received so far.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming `t_from` if no sample at or after it arrived.
+    /// [`Error::InvalidParameter`] naming
+    /// - the first non-finite input received, if any: `sample.t` or `impact.t` for a time
+    ///   that is NaN or infinite (anywhere in the stream), `impact.velocity` for the
+    ///   velocity of an impact in the window, `sample.alpha_g`, `sample.force_drive`, `sample.force_coast`,
+    ///   `sample.bearing_force_pinion` or `sample.bearing_force_gear` for a sample value in
+    ///   the window; the reason gives the sample's or impact's index in the stream;
+    /// - `t_from` if no sample at or after it arrived;
+    /// - `impact.velocity` (with the largest impact velocity), `sample.t` (with the last
+    ///   time), or the sample value's name (with its RMS) if finite inputs are so large that
+    ///   a metric overflows (an impact energy, the window's length, an RMS).
     pub fn finish(&self) -> Result<RattleMetrics> {
+        if let Some(Invalid {
+            name,
+            value,
+            reason,
+        }) = &self.invalid
+        {
+            return Err(Error::invalid(name, *value, reason.clone()));
+        }
         let Some(first) = self.first_t else {
             return Err(Error::invalid(
                 "t_from",
@@ -359,7 +411,7 @@ impl RattleAccumulator {
             }
         };
         let rms = |sq: f64| (sq / n).sqrt();
-        Ok(RattleMetrics {
+        let metrics = RattleMetrics {
             impacts: self.impacts,
             impacts_per_cycle: [per_cycle(0), per_cycle(1)],
             mean_impact_velocity: [mean_velocity(0), mean_velocity(1)],
@@ -373,14 +425,71 @@ impl RattleAccumulator {
             bearing_force_rms: [rms(self.bearing_sq[0]), rms(self.bearing_sq[1])],
             duration,
             samples: self.samples,
-        })
+        };
+        let overflow = |name: &'static str, value: f64| {
+            Err(Error::invalid(
+                name,
+                value,
+                "finite inputs so large that a metric overflows",
+            ))
+        };
+        let max_velocity = self.velocity_max[0].max(self.velocity_max[1]);
+        if !metrics
+            .impact_energy
+            .iter()
+            .chain(&metrics.mean_impact_velocity)
+            .all(|x| x.is_finite())
+        {
+            return overflow("impact.velocity", max_velocity);
+        }
+        if !metrics.duration.is_finite() {
+            return overflow("sample.t", self.last_t);
+        }
+        for (name, value) in [
+            ("sample.alpha_g", metrics.rattle_index),
+            ("sample.force_drive", metrics.mesh_force_rms[0]),
+            ("sample.force_coast", metrics.mesh_force_rms[1]),
+            ("sample.bearing_force_pinion", metrics.bearing_force_rms[0]),
+            ("sample.bearing_force_gear", metrics.bearing_force_rms[1]),
+        ] {
+            if !value.is_finite() {
+                return overflow(name, value);
+            }
+        }
+        Ok(metrics)
     }
 }
 
 impl ResponseObserver for RattleAccumulator {
     fn on_sample(&mut self, s: &Sample) {
+        let index = self.samples_seen;
+        self.samples_seen += 1;
+        if !s.t.is_finite() {
+            self.reject(
+                "sample.t",
+                s.t,
+                format!("sample {index}: time not finite [s]"),
+            );
+            return;
+        }
         if !(s.t >= self.t_from) {
             return;
+        }
+        for (name, value) in [
+            ("sample.alpha_g", s.alpha_g),
+            ("sample.force_drive", s.force_drive),
+            ("sample.force_coast", s.force_coast),
+            ("sample.bearing_force_pinion", s.bearing_force_pinion),
+            ("sample.bearing_force_gear", s.bearing_force_gear),
+        ] {
+            if !value.is_finite() {
+                self.reject(
+                    name,
+                    value,
+                    format!("sample {index} at t = {} s: not finite", s.t),
+                );
+                return;
+            }
         }
         if self.first_t.is_none() {
             self.first_t = Some(s.t);
@@ -401,7 +510,25 @@ impl ResponseObserver for RattleAccumulator {
     }
 
     fn on_impact(&mut self, impact: &Impact) {
+        let index = self.impacts_seen;
+        self.impacts_seen += 1;
+        if !impact.t.is_finite() {
+            self.reject(
+                "impact.t",
+                impact.t,
+                format!("impact {index}: time not finite [s]"),
+            );
+            return;
+        }
         if !(impact.t >= self.t_from) {
+            return;
+        }
+        if !impact.velocity.is_finite() {
+            self.reject(
+                "impact.velocity",
+                impact.velocity,
+                format!("impact {index} at t = {} s: not finite [m/s]", impact.t),
+            );
             return;
         }
         let f = match impact.flank {
