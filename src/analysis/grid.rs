@@ -6,7 +6,8 @@ use crate::{Error, Result};
 ///
 /// Points are stored flat and come back as `&[f64]` with one value per axis, in the order
 /// the axes were added, in row-major order: the last axis varies fastest. A grid without
-/// axes, or with an empty axis, has no points.
+/// axes, or with an empty axis, has no points; a grid has at most [`Grid::MAX_POINTS`]
+/// points ([`Grid::try_axis`] refuses an axis that would make it larger).
 ///
 /// # Examples
 ///
@@ -40,23 +41,88 @@ impl Grid {
         Self::default()
     }
 
+    /// Most points a grid may have: 2^24 = 16 777 216.
+    ///
+    /// The points are stored (one `f64` per axis each), so a larger product of axis lengths
+    /// would take gigabytes; a sweep over that many points is out of reach anyway.
+    pub const MAX_POINTS: usize = 1 << 24;
+
     /// Adds an axis named `name` with the given values (as the new fastest-varying axis).
+    ///
+    /// The infallible form of [`try_axis`](Self::try_axis), for grids whose size is known
+    /// to be reasonable; use [`try_axis`](Self::try_axis) for axes from user input.
     ///
     /// # Panics
     ///
-    /// If the grid already has an axis named `name` (a programming error: the name would
-    /// be ambiguous in [`axis_values`](Self::axis_values)).
+    /// If [`try_axis`](Self::try_axis) would return an error: the grid already has an axis
+    /// named `name` (the name would be ambiguous in [`axis_values`](Self::axis_values)), or
+    /// the grid would have more than [`Grid::MAX_POINTS`] points. Both are programming
+    /// errors; the panic happens before anything is allocated for the points.
     #[must_use]
-    pub fn axis(mut self, name: impl Into<String>, values: Vec<f64>) -> Self {
+    pub fn axis(self, name: impl Into<String>, values: Vec<f64>) -> Self {
+        match self.try_axis(name, values) {
+            Ok(grid) => grid,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Adds an axis named `name` with the given values (as the new fastest-varying axis),
+    /// or says why it cannot.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use geardyn::analysis::Grid;
+    ///
+    /// # fn main() -> geardyn::Result<()> {
+    /// let grid = Grid::new().try_axis("f_e", vec![30.0, 60.0])?;
+    /// assert!(grid.clone().try_axis("f_e", vec![1.0]).is_err()); // name taken
+    /// let big = vec![0.0; 1 << 13];
+    /// let grid = grid.try_axis("a", big.clone())?; // 2^14 points
+    /// assert!(grid.try_axis("b", big).is_err()); // 2^27 > Grid::MAX_POINTS
+    /// # Ok(())
+    /// # }
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] naming
+    /// - `name` (with the index of the existing axis as the value) if the grid already has
+    ///   an axis of that name;
+    /// - `values` (with the number of values as the value) if the grid would have more than
+    ///   [`Grid::MAX_POINTS`] points (the product of the axis lengths, checked for
+    ///   overflow). The grid is unchanged by a failed call; it is consumed, though, so clone
+    ///   it first to keep it.
+    pub fn try_axis(mut self, name: impl Into<String>, values: Vec<f64>) -> Result<Self> {
         let name = name.into();
-        assert!(
-            !self.names.contains(&name),
-            "grid axis `{name}` is already defined"
-        );
+        if let Some(i) = self.axis_index(&name) {
+            return Err(Error::invalid(
+                "name",
+                i as f64,
+                format!("grid axis `{name}` is already defined (axis {i})"),
+            ));
+        }
+        let len = if self.axes.is_empty() {
+            Some(values.len())
+        } else {
+            self.len().checked_mul(values.len())
+        };
+        if len.is_none_or(|len| len > Self::MAX_POINTS) {
+            return Err(Error::invalid(
+                "values",
+                values.len() as f64,
+                format!(
+                    "an axis `{name}` of this length on a grid of shape {:?} gives more than \
+                     Grid::MAX_POINTS = {} points",
+                    self.shape(),
+                    Self::MAX_POINTS
+                ),
+            ));
+        }
         self.names.push(name);
         self.axes.push(values);
         self.points = self.build_points();
-        self
+        Ok(self)
     }
 
     fn build_points(&self) -> Vec<f64> {
@@ -77,7 +143,8 @@ impl Grid {
         points
     }
 
-    /// Number of points: the product of the axis lengths (0 without axes).
+    /// Number of points: the product of the axis lengths (0 without axes), at most
+    /// [`Grid::MAX_POINTS`].
     pub fn len(&self) -> usize {
         if self.axes.is_empty() {
             0
@@ -157,13 +224,17 @@ fn check_finite(name: &'static str, value: f64) -> Result<()> {
 }
 
 /// `n` evenly spaced values from `start` to `end`, both included (`[start]` for `n = 1`,
-/// empty for `n = 0`). The last value is `end` exactly.
+/// empty for `n = 0`). The first value is `start` and the last `end` exactly; the values
+/// in between are finite and monotone (non-decreasing for `start <= end`, non-increasing
+/// otherwise) and lie between the two, even when `end - start` overflows (as for
+/// `linspace(-f64::MAX, f64::MAX, n)`).
 ///
 /// # Examples
 ///
 /// ```
 /// # fn main() -> geardyn::Result<()> {
 /// assert_eq!(geardyn::analysis::linspace(0.0, 1.0, 5)?, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+/// assert_eq!(geardyn::analysis::linspace(-f64::MAX, f64::MAX, 3)?, vec![-f64::MAX, 0.0, f64::MAX]);
 /// # Ok(())
 /// # }
 /// ```
@@ -178,13 +249,31 @@ pub fn linspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
         0 => Vec::new(),
         1 => vec![start],
         _ => {
-            let step = (end - start) / (n - 1) as f64;
+            let intervals = (n - 1) as f64;
+            // `start + i * step` is monotone in `i` (rounding is monotone). When the span
+            // `end - start` overflows, both ends are halved first and the half step is added
+            // twice: each half span is at most `f64::MAX`.
+            let span = end - start;
+            let (step, repeats) = if span.is_finite() {
+                (span / intervals, 1.0)
+            } else {
+                ((0.5 * end - 0.5 * start) / intervals, 2.0)
+            };
+            let (lo, hi) = (start.min(end), start.max(end));
             (0..n)
-                .map(|i| {
-                    if i == n - 1 {
-                        end
-                    } else {
-                        start + i as f64 * step
+                .map(|i| match i {
+                    0 => start,
+                    i if i == n - 1 => end,
+                    _ => {
+                        let offset = i as f64 * step;
+                        let value = if repeats == 1.0 {
+                            start + offset
+                        } else {
+                            start + offset + offset
+                        };
+                        // Rounding may step a hair past `end`; keep the values between
+                        // the ends so that they stay monotone up to the exact last one.
+                        value.clamp(lo, hi)
                     }
                 })
                 .collect()
@@ -194,7 +283,10 @@ pub fn linspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
 
 /// `n` geometrically spaced values from `start` to `end`, both included and both positive
 /// (evenly spaced on a log axis; `[start]` for `n = 1`, empty for `n = 0`). Unlike NumPy's
-/// `logspace` the arguments are the end values, not their exponents.
+/// `logspace` the arguments are the end values, not their exponents. The first and last
+/// values are `start` and `end` exactly, and the values in between are monotone and lie
+/// between the two (so they stay finite and positive even for ends at the limits of the
+/// `f64` range, such as `logspace(f64::MIN_POSITIVE, f64::MAX, n)`).
 ///
 /// # Examples
 ///
@@ -221,13 +313,16 @@ pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
     }
     let exponents = linspace(start.ln(), end.ln(), n)?;
     let last = exponents.len().saturating_sub(1);
+    let (lo, hi) = (start.min(end), start.max(end));
     Ok(exponents
         .into_iter()
         .enumerate()
         .map(|(i, e)| match i {
             0 => start,
             i if i == last => end,
-            _ => e.exp(),
+            // The rounded logarithm of an end near the limits of the range can make `exp`
+            // overflow or underflow; clamping keeps the values in `[lo, hi]`.
+            _ => e.exp().clamp(lo, hi),
         })
         .collect())
 }
@@ -255,7 +350,12 @@ pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
 ///
 /// # Errors
 ///
-/// [`Error::InvalidParameter`] naming `period` if it is not positive and finite,
+/// [`Error::InvalidParameter`] naming `period` if it is not positive and finite, if it
+/// gives more than 1e9 times, or if it is too fine for the floating-point resolution of
+/// the times: when there are at least two times and `period` is below
+/// `f64::EPSILON / 2` times the larger of `|t_transient|` and `|t_end|` (half the spacing
+/// of the `f64` values there, at least), or when two consecutive times round to the same
+/// value (as for `poincare_times(1e16, 0.5, 1e16 + 4.0)`, where `t` is resolved to 2 s);
 /// `t_transient` or `t_end` if one is not finite. `t_end < t_transient` gives no times.
 pub fn poincare_times(t_transient: f64, period: f64, t_end: f64) -> Result<Vec<f64>> {
     check_finite("t_transient", t_transient)?;
@@ -278,9 +378,32 @@ pub fn poincare_times(t_transient: f64, period: f64, t_end: f64) -> Result<Vec<f
             format!("gives more than 1e9 sample times up to t_end = {t_end} [s]"),
         ));
     }
-    Ok((0..=count as usize)
+    // The spacing of the `f64` values near the largest time is at least `resolution`; a
+    // period below it cannot separate consecutive times there (or only by rounding them a
+    // whole spacing apart), so refuse that before allocating, and check the rounded times
+    // themselves for the cases close to it.
+    let t_max = t_transient.abs().max(t_end.abs());
+    let resolution = 0.5 * t_max * f64::EPSILON;
+    let too_fine = || {
+        Error::invalid(
+            "period",
+            period,
+            format!(
+                "below the time resolution (f64 spacing at least {resolution:e} s near t = {t_max} s): \
+                 consecutive sample times would not be strictly increasing"
+            ),
+        )
+    };
+    if count >= 1.0 && period < resolution {
+        return Err(too_fine());
+    }
+    let times: Vec<f64> = (0..=count as usize)
         .map(|k| t_transient + k as f64 * period)
-        .collect())
+        .collect();
+    if times.windows(2).any(|w| !(w[1] > w[0])) {
+        return Err(too_fine());
+    }
+    Ok(times)
 }
 
 #[cfg(test)]
