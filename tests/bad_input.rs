@@ -53,6 +53,16 @@ fn geometry_rejects_bad_parameters() {
         );
         assert_param(GearGeometry::new(2e-3, 19, z, deg(20.0), 1.0), "gear_teeth");
     }
+    // A mesh angle of nanoradians would need millions of stop times per millisecond.
+    for z in [10_001, u32::MAX] {
+        assert_param(
+            GearGeometry::new(2e-3, z, 48, deg(20.0), 1.0),
+            "pinion_teeth",
+        );
+        assert_param(GearGeometry::new(2e-3, 19, z, deg(20.0), 1.0), "gear_teeth");
+        assert_param(GearGeometry::new(2e-3, z, z, deg(20.0), 1.0), "pinion_teeth");
+    }
+    assert!(GearGeometry::new(2e-3, 10_000, 10_000, deg(20.0), 1.0).is_ok());
     for a in [0.0, -0.1, deg(45.0), deg(60.0), f64::NAN, f64::INFINITY] {
         assert_param(GearGeometry::new(2e-3, 19, 48, a, 1.0), "pressure_angle");
     }

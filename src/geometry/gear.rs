@@ -57,6 +57,12 @@ pub struct GearGeometry {
 /// Smallest number of teeth accepted on either gear.
 const MIN_TEETH: u32 = 5;
 
+/// Largest number of teeth accepted on either gear. The mesh angle `2 pi / z_p` is the
+/// period of the stiffness and of the stop times an integrator must honour: with more
+/// teeth a simulation of milliseconds needs millions of stops (and the largest gears built
+/// have a few thousand teeth).
+const MAX_TEETH: u32 = 10_000;
+
 impl GearGeometry {
     /// Builds the geometry from module `m` \[m\], the teeth of pinion `z_p` and gear `z_g`, the
     /// pressure angle `alpha` \[rad\] and the addendum coefficient `h_a` (1 for standard teeth).
@@ -64,7 +70,9 @@ impl GearGeometry {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] when `module` or `addendum_coefficient` is not positive
-    /// and finite, either gear has fewer than 5 teeth, or `pressure_angle` is not in
+    /// and finite, either gear has fewer than 5 or more than 10 000 teeth (the mesh angle
+    /// `2 pi / z_p` sets the integrator's stop times, see [`GearGeometry::mesh_angle`]), or
+    /// `pressure_angle` is not in
     /// `(0, 45)` degrees; [`Error::InvalidGeometry`] when a tip circle does not reach the
     /// line of action between the tangency points (`s_a <= 0` or `s_d >= L_T`, i.e.
     /// interference) or the contact ratio is not in `(1, 2)`.
@@ -93,18 +101,18 @@ impl GearGeometry {
                 "expected a positive, finite module [m]",
             ));
         }
-        if pinion_teeth < MIN_TEETH {
+        if !(MIN_TEETH..=MAX_TEETH).contains(&pinion_teeth) {
             return Err(Error::invalid(
                 "pinion_teeth",
                 f64::from(pinion_teeth),
-                format!("expected at least {MIN_TEETH} teeth"),
+                format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
             ));
         }
-        if gear_teeth < MIN_TEETH {
+        if !(MIN_TEETH..=MAX_TEETH).contains(&gear_teeth) {
             return Err(Error::invalid(
                 "gear_teeth",
                 f64::from(gear_teeth),
-                format!("expected at least {MIN_TEETH} teeth"),
+                format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
             ));
         }
         if !(pressure_angle > 0.0 && pressure_angle < PI / 4.0) {
