@@ -8,6 +8,10 @@ use std::f64::consts::PI;
 /// decay like `pi^(2k) / (2k)!`, below `1e-19` of the sum by `k = 18`.
 const SERIES_TERMS: u32 = 20;
 
+/// Largest accepted `(2 eta)^(1 - Delta)`: times any accepted mesh stiffness (at most
+/// `1e15 N/m`) it leaves some 190 orders of magnitude before `F_k` overflows.
+const MAX_FACTOR: f64 = 1e100;
+
 /// Dion's contact law for a flank with backlash, smoothed at the onset of contact.
 ///
 /// With the penetration `u > 0`, the flank's sign `s`, the flank's current stiffness `K`,
@@ -100,9 +104,14 @@ impl DionContact {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] if `half_backlash` is not positive and finite,
-    /// `smoothing` is not in `(0, 2 eta)` (it must be narrower than the backlash), `exponent`
-    /// is below 1 or not finite, or `damping` is negative or not finite.
+    /// [`Error::InvalidParameter`] if `half_backlash` is not positive, finite and normal,
+    /// `smoothing` is not in `(0, 2 eta)` (it must be narrower than the backlash) or so
+    /// small that `pi / eps` overflows, `exponent` is below 1 or not finite, or `damping` is
+    /// negative or not finite. The `exponent` is also rejected when the law's constant
+    /// `(2 eta)^(1 - Delta)` exceeds `1e100` or `(2 eta)^Delta` is not a normal number: the
+    /// force would overflow (NaN in the equations of motion) or lose its precision. With a
+    /// backlash of micrometres this allows exponents up to about 20, far above the physical
+    /// range (1 to 3/2).
     ///
     /// # Examples
     ///
@@ -112,6 +121,7 @@ impl DionContact {
     /// assert!(DionContact::new(20e-6, 1e-6, 1.5, 67.0).is_ok());
     /// assert!(DionContact::new(20e-6, 50e-6, 1.5, 67.0).is_err()); // eps > backlash
     /// assert!(DionContact::new(20e-6, 1e-6, 0.9, 67.0).is_err()); // Delta < 1
+    /// assert!(DionContact::new(20e-6, 1e-6, 400.0, 67.0).is_err()); // (2 eta)^(1 - Delta) = inf
     /// ```
     pub fn new(half_backlash: f64, smoothing: f64, exponent: f64, damping: f64) -> Result<Self> {
         let eta = check_half_backlash(half_backlash)?;
@@ -125,11 +135,36 @@ impl DionContact {
                 ),
             ));
         }
+        let pi_over_eps = PI / smoothing;
+        if !pi_over_eps.is_finite() {
+            return Err(Error::invalid(
+                "smoothing",
+                smoothing,
+                "the smoothing width is so small that pi / eps overflows",
+            ));
+        }
         if !(exponent >= 1.0 && exponent.is_finite()) {
             return Err(Error::invalid(
                 "exponent",
                 exponent,
                 "expected a finite contact-type exponent >= 1",
+            ));
+        }
+        // F_k = K factor u^Delta must stay finite for every accepted stiffness (at most
+        // 1e15 N/m) and exact at u = 2 eta, where it is K 2 eta: bound the factor and keep
+        // (2 eta)^Delta a normal number.
+        let factor = (2.0 * eta).powf(1.0 - exponent);
+        let at_backlash = (2.0 * eta).powf(exponent);
+        if !(factor > 0.0 && factor <= MAX_FACTOR && at_backlash.is_normal()) {
+            return Err(Error::invalid(
+                "exponent",
+                exponent,
+                format!(
+                    "with a backlash of {} m the law's constant (2 eta)^(1 - Delta) = {factor} \
+                     and (2 eta)^Delta = {at_backlash}: expected at most {MAX_FACTOR:e} and a \
+                     normal number, else the contact force overflows or underflows",
+                    2.0 * eta
+                ),
             ));
         }
         let damping = check_damping(damping)?;
@@ -139,8 +174,8 @@ impl DionContact {
             exponent,
             damping,
             tension: Tension::Allowed,
-            factor: (2.0 * eta).powf(1.0 - exponent),
-            pi_over_eps: PI / smoothing,
+            factor,
+            pi_over_eps,
             boundaries: [0.0, smoothing],
             power: Power::of(exponent),
         })

@@ -35,7 +35,8 @@ impl LinearBacklash {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) if `half_backlash` is not
-    /// positive and finite or `damping` is negative or not finite.
+    /// positive, finite and normal (subnormal values are rejected) or `damping` is negative
+    /// or not finite. The law has no derived constants to check.
     ///
     /// # Examples
     ///

@@ -161,15 +161,16 @@ macro_rules! forward_contact_law {
 
 forward_contact_law!(&T, Box<T>, Arc<T>);
 
-/// Checks half the backlash: positive and finite.
+/// Checks half the backlash: positive, finite and normal (a subnormal backlash has lost
+/// its precision, and its reciprocal overflows).
 pub(crate) fn check_half_backlash(value: f64) -> crate::Result<f64> {
-    if value > 0.0 && value.is_finite() {
+    if value > 0.0 && value.is_normal() {
         Ok(value)
     } else {
         Err(crate::Error::invalid(
             "half_backlash",
             value,
-            "expected a positive, finite half backlash [m]",
+            "expected a positive, finite, normal (not subnormal) half backlash [m]",
         ))
     }
 }
