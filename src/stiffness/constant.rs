@@ -31,7 +31,8 @@ impl ConstantStiffness {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) if `stiffness` is not
-    /// positive and finite.
+    /// positive and finite, or exceeds `1e15 N/m` (real meshes are below `1e11 N/m`; stiffer
+    /// ones overflow the contact force or cannot be integrated).
     ///
     /// # Examples
     ///
@@ -52,7 +53,7 @@ impl ConstantStiffness {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) if either stiffness is not
-    /// positive and finite.
+    /// positive and finite, or exceeds `1e15 N/m`.
     ///
     /// # Examples
     ///

@@ -11,6 +11,10 @@
 //! | [`RectangularStiffness`] | `K_d` in the double-tooth zone, `K_s` in the single-tooth zone |
 //! | [`TabulatedStiffness`] | a user curve over one mesh cycle (e.g. from a finite-element model) |
 //!
+//! Their constructors accept stiffnesses in `(0, 1e15]` N/m: real steel spur gear meshes
+//! are below `1e11 N/m`, and far stiffer ones overflow the contact force or make the
+//! integration intractably stiff.
+//!
 //! # References
 //!
 //! Chen, Shao & Lim (2012), section 2.1, eqs. 2-7 and 16, Figure 3.
@@ -93,16 +97,33 @@ macro_rules! forward_mesh_stiffness {
 
 forward_mesh_stiffness!(&T, Box<T>, Arc<T>);
 
-/// Checks a stiffness value: positive and finite.
+/// Largest mesh stiffness accepted by the models of this module [N/m].
+///
+/// Steel spur gears have mesh stiffnesses of about `2e10 N/m` per metre of face width, so
+/// real meshes stay below `1e11 N/m`. Far stiffer meshes make the contact frequency too
+/// high to integrate in any useful time, and near `f64::MAX` the force `K u` overflows and
+/// the equations of motion fill with NaN.
+pub(crate) const MAX_STIFFNESS: f64 = 1e15;
+
+/// Checks a stiffness value: positive, finite and at most [`MAX_STIFFNESS`].
 pub(crate) fn check_stiffness(name: &'static str, value: f64) -> crate::Result<f64> {
-    if value > 0.0 && value.is_finite() {
-        Ok(value)
+    match stiffness_problem(value) {
+        None => Ok(value),
+        Some(reason) => Err(crate::Error::invalid(name, value, reason)),
+    }
+}
+
+/// Why `value` is not an acceptable stiffness, or `None` if it is.
+pub(crate) fn stiffness_problem(value: f64) -> Option<&'static str> {
+    if !(value > 0.0 && value.is_finite()) {
+        Some("expected a positive, finite stiffness [N/m]")
+    } else if value > MAX_STIFFNESS {
+        Some(
+            "expected at most 1e15 N/m: real meshes are below 1e11 N/m, and stiffer ones \
+             overflow the contact force or cannot be integrated",
+        )
     } else {
-        Err(crate::Error::invalid(
-            name,
-            value,
-            "expected a positive, finite stiffness [N/m]",
-        ))
+        None
     }
 }
 

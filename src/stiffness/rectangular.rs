@@ -38,7 +38,9 @@ impl RectangularStiffness {
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] if either stiffness is not positive and finite;
+    /// [`Error::InvalidParameter`] if either stiffness is not positive and finite, or exceeds
+    /// `1e15 N/m` (real meshes are below `1e11 N/m`; stiffer ones overflow the contact force
+    /// or cannot be integrated);
     /// [`Error::InvalidGeometry`] if the contact ratio is not in `(1, 2)` (the model needs a
     /// double and a single zone in every cycle).
     ///

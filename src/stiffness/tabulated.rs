@@ -1,6 +1,6 @@
 //! Tabulated mesh stiffness curves.
 
-use super::MeshStiffness;
+use super::{MeshStiffness, stiffness_problem};
 use crate::geometry::{PeriodicTable, cycle_phase};
 use crate::{Flank, GearGeometry, Result};
 
@@ -34,14 +34,6 @@ pub struct TabulatedStiffness {
     mesh_angle: f64,
 }
 
-fn positive_stiffness(v: f64) -> Option<&'static str> {
-    if v > 0.0 && v.is_finite() {
-        None
-    } else {
-        Some("expected a positive, finite stiffness [N/m]")
-    }
-}
-
 impl TabulatedStiffness {
     /// A curve of `values` [N/m] at the flank phase angles `angles` \[rad\], used for both
     /// flanks. The angles must be strictly increasing from 0 to the mesh angle
@@ -53,7 +45,8 @@ impl TabulatedStiffness {
     /// [`Error::InvalidTable`](crate::Error::InvalidTable) (named `stiffness`) if the
     /// table has fewer than two points, mismatched lengths, non-finite or not strictly
     /// increasing angles, does not cover exactly one mesh cycle, or has a value that is not
-    /// positive and finite.
+    /// positive and finite or exceeds `1e15 N/m` (real meshes are below `1e11 N/m`; stiffer
+    /// ones overflow the contact force or cannot be integrated).
     ///
     /// # Examples
     ///
@@ -67,7 +60,7 @@ impl TabulatedStiffness {
     pub fn new(geometry: &GearGeometry, angles: Vec<f64>, values: Vec<f64>) -> Result<Self> {
         let tm = geometry.mesh_angle();
         Ok(TabulatedStiffness {
-            drive: PeriodicTable::new("stiffness", tm, angles, values, positive_stiffness)?,
+            drive: PeriodicTable::new("stiffness", tm, angles, values, stiffness_problem)?,
             coast: None,
             coast_phase: geometry.coast_phase(),
             mesh_angle: tm,
@@ -100,7 +93,7 @@ impl TabulatedStiffness {
             self.mesh_angle,
             angles,
             values,
-            positive_stiffness,
+            stiffness_problem,
         )?);
         Ok(self)
     }
