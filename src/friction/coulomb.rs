@@ -72,12 +72,20 @@ pub struct CoulombFriction {
 }
 
 impl CoulombFriction {
+    /// The largest accepted friction coefficient, 1. Lubricated gear teeth have `mu` of
+    /// 0.02 to 0.1 and dry steel below 1; above 1 the friction force would exceed the normal
+    /// force, outside what a Coulomb law describes, and coefficients near `f64::MAX` make
+    /// the friction force overflow into NaN.
+    pub const MAX_COEFFICIENT: f64 = 1.0;
+
     /// Friction with coefficient `mu` [-] and the sliding-sign rule `sign`.
     ///
     /// # Errors
     ///
-    /// [`Error::InvalidParameter`] if `coefficient` is negative or not finite, or the
-    /// regularization velocity of [`SlidingSign::Regularized`] is not positive and finite.
+    /// [`Error::InvalidParameter`] if `coefficient` is negative, not finite or above
+    /// [`CoulombFriction::MAX_COEFFICIENT`] (1), or the regularization velocity of
+    /// [`SlidingSign::Regularized`] is not positive and finite or so small that its
+    /// reciprocal overflows.
     ///
     /// # Examples
     ///
@@ -86,6 +94,7 @@ impl CoulombFriction {
     ///
     /// assert!(CoulombFriction::new(0.1, SlidingSign::default()).is_ok());
     /// assert!(CoulombFriction::new(-0.1, SlidingSign::Exact).is_err());
+    /// assert!(CoulombFriction::new(1.5, SlidingSign::Exact).is_err()); // above 1
     /// assert!(CoulombFriction::new(0.1, SlidingSign::Regularized { velocity: 0.0 }).is_err());
     /// ```
     pub fn new(coefficient: f64, sign: SlidingSign) -> Result<Self> {
@@ -96,16 +105,27 @@ impl CoulombFriction {
                 "expected a non-negative, finite friction coefficient",
             ));
         }
+        if coefficient > Self::MAX_COEFFICIENT {
+            return Err(Error::invalid(
+                "coefficient",
+                coefficient,
+                "expected a friction coefficient of at most 1: tooth friction is 0.02 to 0.1 \
+                 lubricated and below 1 dry, and the friction force must not exceed the \
+                 normal force",
+            ));
+        }
         let inv_velocity = match sign {
             SlidingSign::Regularized { velocity } => {
-                if !(velocity > 0.0 && velocity.is_finite()) {
+                let inv = 1.0 / velocity;
+                if !(velocity > 0.0 && velocity.is_finite() && inv.is_finite()) {
                     return Err(Error::invalid(
                         "velocity",
                         velocity,
-                        "expected a positive, finite regularization velocity [m/s]",
+                        "expected a positive, finite regularization velocity [m/s] whose \
+                         reciprocal is finite",
                     ));
                 }
-                1.0 / velocity
+                inv
             }
             SlidingSign::Exact | SlidingSign::Positional => 0.0,
         };
