@@ -204,13 +204,37 @@ impl GearPairBuilder {
 
     /// Validates the fields and builds the pair.
     ///
+    /// Besides each field on its own, `build` checks the quantities the equations of
+    /// motion derive from them, so that a pair that builds never produces NaN or infinity
+    /// from its parameters alone:
+    ///
+    /// - the reciprocals `1 / m` and `1 / J` and the torsional terms `R_b^2 / J` are finite,
+    ///   normal numbers, so the effective mass and the impact mass `J_g / R_gb^2` are finite
+    ///   and positive (`masses(5e-324, 1.0)` or `inertia(1e308, 1e308)` are rejected);
+    /// - bearing stiffness and damping per unit mass, `k / m` and `c / m`, are finite;
+    /// - the drag torque and the shaft damping per unit gear inertia are finite, and so is
+    ///   the drag torque referred to the pinion, `T_s R_gb / R_pb` (the rattle threshold's
+    ///   numerator);
+    /// - under a [`PrescribedMotion`] with mean speed `Omega`, amplitude `A` and angular
+    ///   frequency `w`, at the peak pinion speed `|Omega| + A / w`: the kinetic energy of
+    ///   both gears, the pinion torque `J_p A`, the shaft damping torque and the rattle
+    ///   threshold ([`GearPair::rattle_threshold`]) are finite.
+    ///
+    /// The constructors bound the rest: mesh stiffness at most `1e15 N/m`, friction
+    /// coefficient at most [`CoulombFriction::MAX_COEFFICIENT`], Dion's law constant
+    /// `(2 eta)^(1 - Delta)` at most `1e100` (see [`DionContact::new`]), at most 10 000 teeth
+    /// (see [`GearGeometry::new`]).
+    ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming the first invalid field: non-positive or
     /// non-finite inertias, masses or bearing stiffnesses; negative or non-finite damping;
-    /// a non-finite drag torque; every error of the stiffness model's constructor; a
-    /// stiffness model with jump angles whose period is not the pair's mesh angle or whose
-    /// jump angles fall outside one period; a contact law whose zone boundaries do not
-    /// start at 0 or are not strictly increasing.
+    /// a non-finite drag torque; a field whose derived quantity above is not finite or not
+    /// normal (named `pinion_inertia`, `gear_inertia`, `pinion_mass`, `gear_mass`,
+    /// `bearing_stiffness.*`, `bearing_damping.*`, `shaft_damping`, `drag_torque`, or
+    /// `drive` when the prescribed speed alone overflows); every error of the stiffness
+    /// model's constructor; a stiffness model with jump angles whose period is not the
+    /// pair's mesh angle or whose jump angles fall outside one period; a contact law whose
+    /// zone boundaries do not start at 0 or are not strictly increasing.
     pub fn build(self) -> Result<GearPair> {
         let positive = |name: &'static str, v: f64| -> Result<()> {
             if v > 0.0 && v.is_finite() {
@@ -254,6 +278,10 @@ impl GearPairBuilder {
                 "must be finite",
             ));
         }
+        self.check_derived(
+            self.geometry.pinion_base_radius(),
+            self.geometry.gear_base_radius(),
+        )?;
         let stiffness = match self.stiffness {
             StiffnessChoice::TimeVarying { k_double, k_single } => Stiffness::Rectangular(
                 RectangularStiffness::new(&self.geometry, k_double, k_single)?,
@@ -328,7 +356,7 @@ impl GearPairBuilder {
                  finite and strictly increasing",
             ));
         }
-        Ok(GearPair {
+        let pair = GearPair {
             geometry,
             stiffness,
             contact: self.contact,
@@ -351,6 +379,103 @@ impl GearPairBuilder {
             inv_mass: [1.0 / self.mass[0], 1.0 / self.mass[1]],
             inv_rgb: 1.0 / rgb,
             has_friction,
-        })
+        };
+        // The checks above bound every input of the threshold; this guards the formula.
+        if let Ok(a_crit) = pair.rattle_threshold()
+            && !a_crit.is_finite()
+        {
+            return Err(Error::invalid(
+                "drag_torque",
+                pair.drag_torque,
+                format!("the rattle threshold of the pair is {a_crit}, expected finite"),
+            ));
+        }
+        Ok(pair)
+    }
+
+    /// The cross-field checks of the quantities derived from the inertias, masses,
+    /// bearings, gear load and prescribed drive (see [`GearPairBuilder::build`]), with the
+    /// pair's base radii `rpb`, `rgb` \[m\]. Run after each field was checked on its own.
+    fn check_derived(&self, rpb: f64, rgb: f64) -> Result<()> {
+        let normal = |name: &'static str, value: f64, derived: f64, what: &str| -> Result<()> {
+            if derived.is_normal() {
+                Ok(())
+            } else {
+                Err(Error::invalid(
+                    name,
+                    value,
+                    format!("{what} = {derived}: expected a finite, normal (not subnormal) value"),
+                ))
+            }
+        };
+        let finite = |name: &'static str, value: f64, derived: f64, what: &str| -> Result<()> {
+            if derived.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::invalid(
+                    name,
+                    value,
+                    format!("{what} = {derived}: expected a finite value"),
+                ))
+            }
+        };
+        let [jp, jg] = self.inertia;
+        let [mp, mg] = self.mass;
+        normal("pinion_inertia", jp, 1.0 / jp, "1 / J_p")?;
+        normal("gear_inertia", jg, 1.0 / jg, "1 / J_g")?;
+        normal("pinion_mass", mp, 1.0 / mp, "1 / m_p")?;
+        normal("gear_mass", mg, 1.0 / mg, "1 / m_g")?;
+        // Normal terms make the effective mass 1 / (R_pb^2 / J_p + R_gb^2 / J_g) and the
+        // impact mass J_g / R_gb^2 finite and positive.
+        normal("pinion_inertia", jp, rpb * rpb / jp, "R_pb^2 / J_p")?;
+        normal("gear_inertia", jg, rgb * rgb / jg, "R_gb^2 / J_g")?;
+        const K_NAMES: [&str; 4] = [
+            "bearing_stiffness.pinion_x",
+            "bearing_stiffness.gear_x",
+            "bearing_stiffness.pinion_y",
+            "bearing_stiffness.gear_y",
+        ];
+        const C_NAMES: [&str; 4] = [
+            "bearing_damping.pinion_x",
+            "bearing_damping.gear_x",
+            "bearing_damping.pinion_y",
+            "bearing_damping.gear_y",
+        ];
+        for j in 0..4 {
+            let m = self.mass[j % 2];
+            let (k, c) = (self.bearing_stiffness[j], self.bearing_damping[j]);
+            finite(K_NAMES[j], k, k / m, "bearing stiffness / mass")?;
+            finite(C_NAMES[j], c, c / m, "bearing damping / mass")?;
+        }
+        let (ts, cs) = (self.drag_torque, self.shaft_damping);
+        let ratio = rgb / rpb;
+        finite("drag_torque", ts, ts / jg, "T_s / J_g")?;
+        finite("drag_torque", ts, ts * ratio, "T_s R_gb / R_pb")?;
+        finite("shaft_damping", cs, cs / jg, "C_s / J_g")?;
+        if let PinionDrive::Prescribed(m) = &self.drive {
+            let w = 2.0 * std::f64::consts::PI * m.excitation_frequency();
+            let a = m.accel_amplitude();
+            let peak = m.mean_speed().abs() + a / w;
+            let peak_gear = peak / ratio;
+            if !(peak * peak).is_finite() {
+                return Err(Error::invalid(
+                    "drive",
+                    m.mean_speed(),
+                    format!("the peak pinion speed {peak} rad/s squared overflows"),
+                ));
+            }
+            finite("pinion_inertia", jp, jp * peak * peak, "J_p (peak speed)^2")?;
+            finite("pinion_inertia", jp, jp * a, "the pinion torque J_p A")?;
+            finite(
+                "gear_inertia",
+                jg,
+                jg * peak_gear * peak_gear,
+                "J_g (peak speed)^2",
+            )?;
+            finite("shaft_damping", cs, cs * peak, "C_s (peak speed)")?;
+            let load = cs * m.mean_speed().abs() + ts.abs() * ratio;
+            finite("drag_torque", ts, load, "C_s |Omega| + |T_s| R_gb / R_pb")?;
+        }
+        Ok(())
     }
 }
