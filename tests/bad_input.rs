@@ -60,7 +60,10 @@ fn geometry_rejects_bad_parameters() {
             "pinion_teeth",
         );
         assert_param(GearGeometry::new(2e-3, 19, z, deg(20.0), 1.0), "gear_teeth");
-        assert_param(GearGeometry::new(2e-3, z, z, deg(20.0), 1.0), "pinion_teeth");
+        assert_param(
+            GearGeometry::new(2e-3, z, z, deg(20.0), 1.0),
+            "pinion_teeth",
+        );
     }
     assert!(GearGeometry::new(2e-3, 10_000, 10_000, deg(20.0), 1.0).is_ok());
     for a in [0.0, -0.1, deg(45.0), deg(60.0), f64::NAN, f64::INFINITY] {
@@ -102,6 +105,21 @@ fn stiffness_models_reject_bad_values() {
         assert_param(RectangularStiffness::new(&g, k, 6e8), "k_double");
         assert_param(RectangularStiffness::new(&g, 6e8, k), "k_single");
     }
+    // Far above any real mesh: the contact force overflows or cannot be integrated.
+    for k in [1.0000001e15, 1e20, f64::MAX] {
+        assert_param(ConstantStiffness::new(k), "stiffness");
+        assert_param(ConstantStiffness::mean_of(&g, k, 6e8), "k_double");
+        assert_param(ConstantStiffness::mean_of(&g, 6e8, k), "k_single");
+        assert_param(RectangularStiffness::new(&g, k, 6e8), "k_double");
+        assert_param(RectangularStiffness::new(&g, 6e8, k), "k_single");
+        let tm = g.mesh_angle();
+        assert_table(
+            TabulatedStiffness::new(&g, vec![0.0, tm], vec![1e9, k]),
+            "stiffness",
+        );
+    }
+    assert!(ConstantStiffness::new(1e15).is_ok());
+    assert!(RectangularStiffness::new(&g, 1e15, 1e15).is_ok());
 }
 
 #[test]
@@ -170,6 +188,34 @@ fn contact_laws_reject_bad_values() {
 }
 
 #[test]
+fn contact_laws_reject_values_whose_derived_constants_overflow() {
+    // (2 eta)^(1 - Delta) overflows: the force would be NaN.
+    for (eta, delta) in [(1e-5, 400.0), (20e-6, 500.0), (20e-6, 1e300), (20e-6, 40.0)] {
+        assert_param(DionContact::new(eta, 1e-6, delta, 0.0), "exponent");
+    }
+    // pi / eps overflows.
+    assert_param(DionContact::new(20e-6, 1e-320, 1.5, 0.0), "smoothing");
+    // A subnormal backlash.
+    assert_param(DionContact::new(1e-310, 1e-311, 1.5, 0.0), "half_backlash");
+    assert_param(LinearBacklash::new(1e-310, 0.0), "half_backlash");
+    // The largest accepted exponent for this backlash still gives F = K 2 eta at u = 2 eta,
+    // finite at the stiffest accepted mesh.
+    let (eta, k) = (20e-6, 1e15);
+    for delta in [1.0, 4.0 / 3.0, 1.5, 20.0] {
+        let law = DionContact::new(eta, 1e-6, delta, 67.0).unwrap();
+        let f = law.force(Flank::Drive, 3.0 * eta, 1.0, k);
+        let expected = k * 2.0 * eta + 67.0;
+        assert!(
+            f.is_finite() && (f - expected).abs() <= 1e-12 * expected,
+            "{delta}: {f}"
+        );
+        let inside = law.force(Flank::Coast, -eta - 0.5e-6, -1.0, k);
+        assert!(inside.is_finite() && inside < 0.0, "{delta}: {inside}");
+        assert!(law.potential(Flank::Drive, 3.0 * eta, k).is_finite());
+    }
+}
+
+#[test]
 fn friction_rejects_bad_values() {
     for mu in BAD_NON_NEGATIVE {
         assert_param(CoulombFriction::new(mu, SlidingSign::Exact), "coefficient");
@@ -180,6 +226,16 @@ fn friction_rejects_bad_values() {
             "velocity",
         );
     }
+    // Above 1 the friction force would exceed the normal force; 1e308 makes it NaN.
+    for mu in [1.0 + 1e-12, 10.0, 1e308] {
+        assert_param(CoulombFriction::new(mu, SlidingSign::Exact), "coefficient");
+    }
+    assert!(CoulombFriction::new(CoulombFriction::MAX_COEFFICIENT, SlidingSign::Exact).is_ok());
+    // 1 / v_r overflows.
+    assert_param(
+        CoulombFriction::new(0.06, SlidingSign::Regularized { velocity: 1e-320 }),
+        "velocity",
+    );
 }
 
 #[test]

@@ -45,6 +45,80 @@ fn builder_rejects_each_bad_field() {
     assert!(b().constant_stiffness(0.0).build().is_err());
 }
 
+/// Finite fields whose derived quantities (reciprocals, products in the equations of
+/// motion, the rattle threshold) overflow are rejected, naming the field.
+#[test]
+fn builder_rejects_fields_whose_derived_values_overflow() {
+    let b = GearPair::builder;
+    rejects(b().inertia(1e308, 1e308).build(), "pinion_inertia");
+    rejects(b().inertia(4.3659e-4, 1e308).build(), "gear_inertia");
+    rejects(b().inertia(1e-320, 1.0).build(), "pinion_inertia");
+    // The kinetic energy at the prescribed peak speed overflows.
+    let fast = PrescribedMotion::new(1e4, 0.0, 30.0, 0.0).unwrap();
+    rejects(
+        b().inertia(1e301, 1.0).drive(fast).build(),
+        "pinion_inertia",
+    );
+    rejects(b().inertia(1.0, 1e303).drive(fast).build(), "gear_inertia");
+    rejects(b().masses(5e-324, 1.0).build(), "pinion_mass");
+    rejects(b().masses(0.96, 1e308).build(), "gear_mass");
+    rejects(
+        b().masses(0.5, 2.88).bearing_stiffness(1e308).build(),
+        "bearing_stiffness.pinion_x",
+    );
+    rejects(
+        b().masses(0.5, 2.88)
+            .bearing_damping_each([0.0, 0.0, 1e308, 0.0])
+            .build(),
+        "bearing_damping.pinion_y",
+    );
+    rejects(b().drag_torque(1e308).build(), "drag_torque");
+    rejects(b().drag_torque(-1e308).build(), "drag_torque");
+    rejects(b().shaft_damping(1e307).build(), "shaft_damping");
+    rejects(
+        b().drive(PrescribedMotion::new(1e200, 0.0, 30.0, 0.0).unwrap())
+            .build(),
+        "drive",
+    );
+    rejects(
+        b().time_varying_stiffness(f64::MAX, f64::MAX).build(),
+        "k_double",
+    );
+    rejects(b().mean_stiffness(10.3e8, f64::MAX).build(), "k_single");
+    rejects(b().constant_stiffness(1e16).build(), "stiffness");
+    // Large but representable loads keep the threshold finite.
+    let heavy = b().drag_torque(1e300).build().unwrap();
+    assert!(heavy.rattle_threshold().unwrap().is_finite());
+}
+
+/// At the extremes the constructors and the builder accept, the mesh force, the energy and
+/// the pair's derived masses stay finite.
+#[test]
+fn the_stiffest_accepted_pair_has_finite_forces() {
+    use geardyn::{CoulombFriction, DionContact, SlidingSign};
+    for delta in [1.0, 4.0 / 3.0, 20.0] {
+        let pair = GearPair::builder()
+            .time_varying_stiffness(1e15, 1e15)
+            .contact(DionContact::new(20e-6, 1e-6, delta, 1e6).unwrap())
+            .friction(CoulombFriction::new(1.0, SlidingSign::Exact).unwrap())
+            .build()
+            .unwrap();
+        let eta = pair.half_backlash();
+        for (y, v) in [(3.0 * eta, 10.0), (-3.0 * eta, -10.0), (eta + 0.5e-6, 1.0)] {
+            let q = [0.3, 0.0, 0.0, 0.0, y, 0.0];
+            let qdot = [100.0, 40.0, 0.0, 0.0, v, 0.0];
+            let f = pair.mesh_force(&q, &qdot);
+            assert!(
+                f.generalized.iter().chain(&f.normal).all(|x| x.is_finite()),
+                "{delta}, {y}: {f:?}"
+            );
+        }
+        assert!(pair.effective_mass().is_finite() && pair.effective_mass() > 0.0);
+        let y0 = pair.initial_state();
+        assert!(pair.energy(0.0, &y0).total().is_finite());
+    }
+}
+
 #[test]
 fn prescribed_motion_rejects_bad_values() {
     for (args, name) in [
@@ -171,6 +245,24 @@ mod scenario {
                 "exponent = 1.3333333333333333",
                 "exponent = 0.5",
                 "mesh.exponent",
+            ),
+            // (2 eta)^(1 - Delta) overflows.
+            (
+                "exponent = 1.3333333333333333",
+                "exponent = 500.0",
+                "mesh.exponent",
+            ),
+            ("teeth = [19, 48]", "teeth = [19, 20000]", "gears.teeth"),
+            (
+                "coefficient = 0.0",
+                "coefficient = 2.0",
+                "friction.coefficient",
+            ),
+            ("k_double = 10.3e8", "k_double = 1e300", "mesh.k_double"),
+            (
+                "drag_torque = 0.0",
+                "drag_torque = 1e308",
+                "gear_load.drag_torque",
             ),
         ] {
             assert!(text.contains(from), "{from}");
