@@ -30,20 +30,32 @@ fn a_span_with_more_jumps_than_the_step_budget_fails_at_once() {
         GearPair::table1().simulate(&Simulation::new(1e6).sample_rate(1e-3).max_steps(10)),
         10,
     );
-    // A mean speed of 1e11 rad/s, or of 1e300 rad/s, over one second.
-    for speed in [1e11, 1e300] {
-        expect_too_many_steps_at_start(
-            pair(PrescribedMotion::new(speed, 0.0, 30.0, 0.0).unwrap())
-                .simulate(&Simulation::new(1.0).max_steps(1000)),
-            1000,
-        );
-    }
-    // An oscillation of amplitude 1e308 rad/s^2 about a crawl.
+    // A mean speed of 1e11 rad/s over one second.
     expect_too_many_steps_at_start(
-        pair(PrescribedMotion::new(1.0, 1e308, 30.0, 0.0).unwrap())
+        pair(PrescribedMotion::new(1e11, 0.0, 30.0, 0.0).unwrap())
             .simulate(&Simulation::new(1.0).max_steps(1000)),
         1000,
     );
+    // An oscillation of amplitude 1e12 rad/s^2 about a crawl: 5e9 rad/s at its peak.
+    expect_too_many_steps_at_start(
+        pair(PrescribedMotion::new(1.0, 1e12, 30.0, 0.0).unwrap())
+            .simulate(&Simulation::new(1.0).max_steps(1000)),
+        1000,
+    );
+}
+
+#[test]
+fn drives_whose_energy_overflows_do_not_build() {
+    // Faster still, the pair's kinetic energy is not a number: the builder says so.
+    for motion in [
+        PrescribedMotion::new(1e300, 0.0, 30.0, 0.0).unwrap(),
+        PrescribedMotion::new(1.0, 1e308, 30.0, 0.0).unwrap(),
+    ] {
+        match GearPair::builder().drive(motion).build() {
+            Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, "drive"),
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+    }
 }
 
 #[test]
