@@ -109,6 +109,22 @@ impl GearPair {
     }
 }
 
+/// Error names of the bearing stiffnesses, in the builder's order `[x_p, x_g, y_p, y_g]`.
+const K_NAMES: [&str; 4] = [
+    "bearing_stiffness.pinion_x",
+    "bearing_stiffness.gear_x",
+    "bearing_stiffness.pinion_y",
+    "bearing_stiffness.gear_y",
+];
+
+/// Error names of the bearing dampings, in the same order.
+const C_NAMES: [&str; 4] = [
+    "bearing_damping.pinion_x",
+    "bearing_damping.gear_x",
+    "bearing_damping.pinion_y",
+    "bearing_damping.gear_y",
+];
+
 impl GearPairBuilder {
     /// The gear geometry.
     pub fn geometry(mut self, geometry: GearGeometry) -> Self {
@@ -254,18 +270,6 @@ impl GearPairBuilder {
         positive("gear_inertia", self.inertia[1])?;
         positive("pinion_mass", self.mass[0])?;
         positive("gear_mass", self.mass[1])?;
-        const K_NAMES: [&str; 4] = [
-            "bearing_stiffness.pinion_x",
-            "bearing_stiffness.gear_x",
-            "bearing_stiffness.pinion_y",
-            "bearing_stiffness.gear_y",
-        ];
-        const C_NAMES: [&str; 4] = [
-            "bearing_damping.pinion_x",
-            "bearing_damping.gear_x",
-            "bearing_damping.pinion_y",
-            "bearing_damping.gear_y",
-        ];
         for j in 0..4 {
             positive(K_NAMES[j], self.bearing_stiffness[j])?;
             non_negative(C_NAMES[j], self.bearing_damping[j])?;
@@ -429,18 +433,6 @@ impl GearPairBuilder {
         // impact mass J_g / R_gb^2 finite and positive.
         normal("pinion_inertia", jp, rpb * rpb / jp, "R_pb^2 / J_p")?;
         normal("gear_inertia", jg, rgb * rgb / jg, "R_gb^2 / J_g")?;
-        const K_NAMES: [&str; 4] = [
-            "bearing_stiffness.pinion_x",
-            "bearing_stiffness.gear_x",
-            "bearing_stiffness.pinion_y",
-            "bearing_stiffness.gear_y",
-        ];
-        const C_NAMES: [&str; 4] = [
-            "bearing_damping.pinion_x",
-            "bearing_damping.gear_x",
-            "bearing_damping.pinion_y",
-            "bearing_damping.gear_y",
-        ];
         for j in 0..4 {
             let m = self.mass[j % 2];
             let (k, c) = (self.bearing_stiffness[j], self.bearing_damping[j]);
