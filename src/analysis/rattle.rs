@@ -62,7 +62,8 @@ use crate::{Error, Result};
 /// # Errors
 ///
 /// [`Error::InvalidParameter`] naming the first argument that is outside its range above
-/// or not finite.
+/// or not finite; naming `shaft_damping` or `drag_torque` if the mean load overflows, and
+/// `gear_inertia` if the threshold does.
 ///
 /// # References
 ///
@@ -105,7 +106,29 @@ pub fn rattle_threshold(
     let omega = non_negative("mean_speed", mean_speed, "rad/s")?;
     let f_e = positive("excitation_frequency", excitation_frequency, "Hz")?;
     let w = 2.0 * PI * f_e;
-    Ok((c_s * omega + t_s * ratio) / j_g.hypot(c_s / w))
+    let load = c_s * omega + t_s * ratio;
+    if !load.is_finite() {
+        // Finite inputs whose mean load torque overflows: name the term that does.
+        let (name, value) = if (c_s * omega).is_finite() {
+            ("drag_torque", drag_torque)
+        } else {
+            ("shaft_damping", shaft_damping)
+        };
+        return Err(Error::invalid(
+            name,
+            value,
+            "the mean load C_s Omega + T_s R_gb / R_pb overflows",
+        ));
+    }
+    let threshold = load / j_g.hypot(c_s / w);
+    if !threshold.is_finite() {
+        return Err(Error::invalid(
+            "gear_inertia",
+            gear_inertia,
+            "too small for the load: the threshold overflows",
+        ));
+    }
+    Ok(threshold)
 }
 
 #[cfg(test)]
@@ -205,5 +228,31 @@ mod tests {
                 other => panic!("expected InvalidParameter for {}, got {other:?}", names[i]),
             }
         }
+    }
+
+    #[test]
+    fn finite_inputs_whose_threshold_overflows_are_errors() {
+        let name = |r: Result<f64>| match r {
+            Err(Error::InvalidParameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            name(rattle_threshold(1.0, 0.0, 1e308, 10.0, 100.0, 30.0)),
+            "drag_torque"
+        );
+        assert_eq!(
+            name(rattle_threshold(1.0, 1e308, 0.0, 1.0, 100.0, 30.0)),
+            "shaft_damping"
+        );
+        assert_eq!(
+            name(rattle_threshold(1e-310, 0.0, 1e300, 1.0, 100.0, 30.0)),
+            "gear_inertia"
+        );
+        // The largest finite case stays a number.
+        assert!(
+            rattle_threshold(1.0, 0.0, 1e307, 10.0, 100.0, 30.0)
+                .unwrap()
+                .is_finite()
+        );
     }
 }
