@@ -820,20 +820,20 @@ impl<T: Float> Solver<T> {
                         },
                         &mut y,
                     );
-                    if action == EventAction::Reset || y != y_save {
+                    let changed = y != y_save;
+                    // The state was finite before the callback: check only what it wrote,
+                    // whether the solve stops on it or restarts from it.
+                    if changed && !y.iter().all(|v| v.is_finite()) {
+                        return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
+                    }
+                    if action == EventAction::Reset || changed {
                         restart = true;
                     }
                     if action == EventAction::Stop {
-                        if !y.iter().all(|v| v.is_finite()) {
-                            return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
-                        }
                         return Ok(done(t, y, stats, Termination::Event { index }));
                     }
                 }
                 if restart {
-                    if !y.iter().all(|v| v.is_finite()) {
-                        return Err(IntegrationError::NonFiniteState { t: f64_of(t) });
-                    }
                     system.rhs(t, &y, &mut eng.k[0]);
                     stats.rhs_evals += 1;
                     if !eng.k[0].iter().all(|v| v.is_finite()) {

@@ -233,8 +233,9 @@ impl GearPairBuilder {
     ///   numerator);
     /// - under a [`PrescribedMotion`] with mean speed `Omega`, amplitude `A` and angular
     ///   frequency `w`, at the peak pinion speed `|Omega| + A / w`: the kinetic energy of
-    ///   both gears, the pinion torque `J_p A`, the shaft damping torque and the rattle
-    ///   threshold ([`GearPair::rattle_threshold`]) are finite.
+    ///   both gears, the pinion torque `J_p A`, the shaft damping torque and the mean load
+    ///   `C_s |Omega| + |T_s| R_gb / R_pb` of the rattle threshold are finite
+    ///   ([`GearPair::rattle_threshold`] itself reports an error, never an infinite value).
     ///
     /// The constructors bound the rest: mesh stiffness at most `1e15 N/m`, friction
     /// coefficient at most [`CoulombFriction::MAX_COEFFICIENT`], Dion's law constant
@@ -360,7 +361,7 @@ impl GearPairBuilder {
                  finite and strictly increasing",
             ));
         }
-        let pair = GearPair {
+        Ok(GearPair {
             geometry,
             stiffness,
             contact: self.contact,
@@ -383,18 +384,7 @@ impl GearPairBuilder {
             inv_mass: [1.0 / self.mass[0], 1.0 / self.mass[1]],
             inv_rgb: 1.0 / rgb,
             has_friction,
-        };
-        // The checks above bound every input of the threshold; this guards the formula.
-        if let Ok(a_crit) = pair.rattle_threshold()
-            && !a_crit.is_finite()
-        {
-            return Err(Error::invalid(
-                "drag_torque",
-                pair.drag_torque,
-                format!("the rattle threshold of the pair is {a_crit}, expected finite"),
-            ));
-        }
-        Ok(pair)
+        })
     }
 
     /// The cross-field checks of the quantities derived from the inertias, masses,
