@@ -1,7 +1,8 @@
 //! The `GearPair` builder.
 
 use super::drive::{PinionDrive, PrescribedMotion};
-use super::model::{GearPair, PairEvent};
+use super::layout::PairEvent;
+use super::model::GearPair;
 use crate::contact::{ContactLaw, ContactModel, DionContact};
 use crate::error::{Error, Result};
 use crate::friction::{CoulombFriction, LinearRampSharing, SharingModel};

@@ -8,16 +8,19 @@
 
 mod builder;
 mod drive;
+mod layout;
 mod model;
 mod modes;
 mod poles;
 mod response;
 mod simulate;
+mod system;
 mod threshold;
 
 pub use builder::GearPairBuilder;
 pub use drive::{PinionDrive, PrescribedMotion, TorqueFn};
-pub use model::{Coordinates, Energy, GearPair, MeshForce, PairEvent, coord, state};
+pub use layout::{Coordinates, Energy, MeshForce, PairEvent, coord, state};
+pub use model::GearPair;
 pub use modes::{Linearization, LinearizedPair, Mode, Modes};
 pub use response::{COLUMN_NAMES, CSV_HEADER, ContactState, Impact, Response, Sample};
 pub use simulate::{MAX_SAMPLES, ResponseObserver, RunSummary, Simulation};

@@ -1,131 +1,16 @@
 //! `GearPair`: the composed 6-DOF model and its right-hand side.
 
-use std::f64::consts::PI;
 use std::fmt;
 
 use nalgebra::{Matrix6, Vector6};
 
 use super::drive::PinionDrive;
+use super::layout::{Coordinates, Energy, MeshForce, PairEvent};
 use crate::contact::{ContactLaw, ContactModel};
 use crate::friction::{CoulombFriction, FlankLoad, SharingModel};
 use crate::geometry::{Flank, GearGeometry};
-use crate::ode::{Direction, OdeSystem};
+use crate::ode::OdeSystem;
 use crate::stiffness::{MeshStiffness, StiffnessModel};
-
-/// Index of each generalized coordinate in `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]`.
-pub mod coord {
-    /// Pinion rotation \[rad\].
-    pub const THETA_P: usize = 0;
-    /// Gear rotation \[rad\], positive in the driven sense.
-    pub const THETA_G: usize = 1;
-    /// Pinion displacement perpendicular to the drive line of action \[m\].
-    pub const X_P: usize = 2;
-    /// Gear displacement perpendicular to the drive line of action \[m\].
-    pub const X_G: usize = 3;
-    /// Pinion displacement along the drive line of action \[m\].
-    pub const Y_P: usize = 4;
-    /// Gear displacement along the drive line of action \[m\].
-    pub const Y_G: usize = 5;
-}
-
-/// Index of each position in the integrated state (see [`GearPair`]'s state layout); the
-/// rate of position `i` is at `i + GearPair::positions()`.
-pub mod state {
-    /// The gear's lag behind its rigid kinematic position, `z = R_gb theta_g - R_pb theta_p`
-    /// \[m\].
-    pub const Z: usize = 0;
-    /// Pinion x \[m\].
-    pub const X_P: usize = 1;
-    /// Gear x \[m\].
-    pub const X_G: usize = 2;
-    /// Pinion y \[m\].
-    pub const Y_P: usize = 3;
-    /// Gear y \[m\].
-    pub const Y_G: usize = 4;
-    /// Pinion angle \[rad\], present only when the pinion is torque-driven.
-    pub const THETA_P: usize = 5;
-}
-
-/// Absolute generalized coordinates and velocities of the pair at one instant.
-///
-/// `q = [theta_p, theta_g, x_p, x_g, y_p, y_g]` (\[rad\] and \[m\]); see [`coord`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Coordinates {
-    /// Generalized coordinates `q` [rad, rad, m, m, m, m].
-    pub q: [f64; 6],
-    /// Generalized velocities `qdot` [rad/s, rad/s, m/s, m/s, m/s, m/s].
-    pub qdot: [f64; 6],
-}
-
-/// The mesh's contribution at one instant: contact and friction on both flanks.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub struct MeshForce {
-    /// Signed normal force `N_f` of each flank, `[drive, coast]` \[N\].
-    pub normal: [f64; 2],
-    /// Each flank's mesh stiffness at this pinion angle, in contact or not \[N/m\].
-    pub stiffness: [f64; 2],
-    /// Generalized force of contact and friction on `q` [N m, N m, N, N, N, N].
-    pub generalized: [f64; 6],
-}
-
-/// The pair's mechanical energy split by store \[J\].
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[non_exhaustive]
-pub struct Energy {
-    /// Kinetic energy of the two rotations and the four lateral motions \[J\].
-    pub kinetic: f64,
-    /// Elastic energy stored in the four bearing springs \[J\].
-    pub bearings: f64,
-    /// Elastic energy stored in each flank's contact, `[drive, coast]` \[J\].
-    pub contact: [f64; 2],
-}
-
-impl Energy {
-    /// Kinetic plus all potential energy \[J\].
-    pub fn total(&self) -> f64 {
-        self.kinetic + self.bearings + self.contact[0] + self.contact[1]
-    }
-}
-
-/// What one of the pair's event functions marks (see [`GearPair::event_map`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum PairEvent {
-    /// `flank`'s penetration crosses the contact law's zone boundary number `boundary`
-    /// (an index into [`ContactLaw::zone_boundaries`]; boundary 0 is contact onset).
-    Contact {
-        /// The flank.
-        flank: Flank,
-        /// Index of the zone boundary.
-        boundary: usize,
-    },
-    /// `flank`'s force law jumps (a stiffness jump, or a tooth pair entering or leaving
-    /// the contact path with friction) at the pinion angle number `index` of the flank's
-    /// jump angles; an event only when the pinion is torque-driven (with prescribed motion
-    /// the jumps are stop times).
-    Jump {
-        /// The flank.
-        flank: Flank,
-        /// Index of the jump angle within one mesh cycle.
-        index: usize,
-    },
-}
-
-impl PairEvent {
-    /// Whether the event is a contact-zone boundary.
-    pub fn is_contact(self) -> bool {
-        matches!(self, PairEvent::Contact { .. })
-    }
-
-    /// The flank whose contact begins at this event, if it is a contact onset.
-    pub fn onset(self) -> Option<Flank> {
-        match self {
-            PairEvent::Contact { flank, boundary: 0 } => Some(flank),
-            _ => None,
-        }
-    }
-}
 
 /// A lateral-torsional spur gear pair with backlash (6 degrees of freedom).
 ///
@@ -341,7 +226,7 @@ impl GearPair {
     }
 
     /// Number of position components in the state: 5 with prescribed pinion motion, 6 with
-    /// an applied torque. The rates follow the positions (see [`state`]).
+    /// an applied torque. The rates follow the positions (see [`state`](super::state)).
     ///
     /// # Examples
     /// ```
@@ -362,7 +247,7 @@ impl GearPair {
 
     /// Pinion angle and speed at `(t, y)`.
     #[inline]
-    fn pinion(&self, t: f64, y: &[f64]) -> (f64, f64) {
+    pub(crate) fn pinion(&self, t: f64, y: &[f64]) -> (f64, f64) {
         match &self.drive {
             PinionDrive::Prescribed(m) => {
                 let (angle, speed, _) = m.kinematics(t);
@@ -666,95 +551,5 @@ impl GearPair {
     /// The contact-zone boundaries (penetrations \[m\]) the pair reports as events.
     pub fn event_boundaries(&self) -> &[f64] {
         &self.boundaries
-    }
-}
-
-impl OdeSystem<f64> for GearPair {
-    fn dim(&self) -> usize {
-        2 * self.positions()
-    }
-
-    fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        let n = self.positions();
-        // One bounds check each; the rest indexes fixed-size arrays.
-        let p: [f64; 5] = y[..5].try_into().expect("state length");
-        let v: [f64; 5] = y[n..n + 5].try_into().expect("state length");
-        let (theta_p, omega_p, alpha_p) = match &self.drive {
-            PinionDrive::Prescribed(m) => m.kinematics(t),
-            PinionDrive::Torque(_) => (y[5], y[11], 0.0),
-        };
-        let omega_g = (v[0] + self.rpb * omega_p) * self.inv_rgb;
-        let qdot = [omega_p, omega_g, v[1], v[2], v[3], v[4]];
-        let mut gap = [0.0; 2];
-        let mut rate = [0.0; 2];
-        for f in 0..2 {
-            let g = &self.gradient[f];
-            gap[f] = -p[0] + g[2] * p[1] + g[3] * p[2] + g[4] * p[3] + g[5] * p[4];
-            rate[f] = -v[0] + g[2] * v[1] + g[3] * v[2] + g[4] * v[3] + g[5] * v[4];
-        }
-        let mut force = [0.0; 6];
-        self.mesh_into(theta_p, gap, rate, &qdot, false, &mut force);
-        let lateral = [p[1], p[2], p[3], p[4]];
-        self.add_supports(&lateral, &qdot, &mut force);
-
-        let alpha_g = force[1] * self.inv_inertia[1];
-        let alpha_p = match &self.drive {
-            PinionDrive::Prescribed(_) => alpha_p,
-            PinionDrive::Torque(tp) => (force[0] + tp(t)) * self.inv_inertia[0],
-        };
-        let (dp, dv) = dydt.split_at_mut(n);
-        dp[..5].copy_from_slice(&v);
-        if n == 6 {
-            dp[5] = y[11];
-        }
-        dv[0] = self.rgb * alpha_g - self.rpb * alpha_p;
-        dv[1] = force[2] * self.inv_mass[0];
-        dv[2] = force[3] * self.inv_mass[1];
-        dv[3] = force[4] * self.inv_mass[0];
-        dv[4] = force[5] * self.inv_mass[1];
-        if n == 6 {
-            dv[5] = alpha_p;
-        }
-    }
-
-    fn event_count(&self) -> usize {
-        self.event_map.len()
-    }
-
-    fn events(&self, t: f64, y: &[f64], g: &mut [f64]) {
-        let (gap, _) = self.gaps_from_state(y);
-        let u = Flank::BOTH.map(|flank| self.contact.penetration(flank, gap[flank.index()]));
-        let theta_p = match self.drive {
-            PinionDrive::Torque(_) => self.pinion(t, y).0,
-            PinionDrive::Prescribed(_) => 0.0,
-        };
-        for (g, event) in g.iter_mut().zip(&self.event_map) {
-            *g = match *event {
-                PairEvent::Contact { flank, boundary } => {
-                    u[flank.index()] - self.boundaries[boundary]
-                }
-                PairEvent::Jump { flank, index } => {
-                    let phase = self.jumps[flank.index()][index];
-                    (PI * (theta_p - phase) / self.period).sin()
-                }
-            };
-        }
-    }
-
-    fn event_direction(&self, _index: usize) -> Direction {
-        Direction::Either
-    }
-
-    /// The stiffness jumps (and, with friction, tooth-pair entries and exits) under
-    /// prescribed motion, in time order per jump phase, computed only until `out` holds
-    /// `limit` times (the solve would need more steps than its budget).
-    fn stop_times(&self, t0: f64, t_end: f64, limit: usize, out: &mut Vec<f64>) {
-        if let PinionDrive::Prescribed(m) = &self.drive {
-            for jumps in &self.jumps {
-                for &phase in jumps {
-                    m.crossing_times(phase, self.period, t0, t_end, limit, out);
-                }
-            }
-        }
     }
 }
