@@ -404,70 +404,111 @@ impl GearPair {
         let mut tangent_damping = [0.0; 2];
         for flank in Flank::BOTH {
             let f = flank.index();
-            let k = match at.stiffness {
-                MeshStiffnessSource::Value(k) => k,
-                MeshStiffnessSource::PinionAngle(angle) => {
-                    if !angle.is_finite() {
-                        return Err(Error::invalid(
-                            "pinion_angle",
-                            angle,
-                            "expected a finite pinion angle [rad]",
-                        ));
-                    }
-                    self.stiffness.stiffness(flank, angle)
-                }
-            };
-            if let Some(reason) = stiffness_problem(k) {
-                let reason = match at.stiffness {
-                    MeshStiffnessSource::Value(_) => reason.to_string(),
-                    MeshStiffnessSource::PinionAngle(angle) => format!(
-                        "the stiffness model gives this on the {flank:?} flank at pinion angle \
-                         {angle} rad; {reason}"
-                    ),
-                };
-                return Err(Error::invalid("mesh_stiffness", k, reason));
-            }
-            mesh_stiffness[f] = k;
-            if !at.contact.engages(flank) {
-                continue;
-            }
-            let gap = flank.sign() * (eta + penetration);
-            if !self.contact.in_contact(flank, gap) {
-                return Err(Error::invalid(
-                    "penetration",
-                    penetration,
-                    format!(
-                        "the {flank:?} flank is not in contact at this penetration (gap {gap} m \
-                         with half backlash {eta} m)"
-                    ),
-                ));
-            }
-            let kt = self.contact.tangent_stiffness(flank, gap, k);
-            if !(kt >= 0.0 && kt.is_finite()) {
-                return Err(Error::invalid(
-                    "tangent_stiffness",
-                    kt,
-                    format!(
-                        "the contact law's tangent stiffness on the {flank:?} flank at \
-                         penetration {penetration} m must be non-negative and finite [N/m]"
-                    ),
-                ));
-            }
-            let ct = self.contact.tangent_damping(flank, gap, k);
-            if !(ct >= 0.0 && ct.is_finite()) {
-                return Err(Error::invalid(
-                    "tangent_damping",
-                    ct,
-                    format!(
-                        "the contact law's tangent damping on the {flank:?} flank at \
-                         penetration {penetration} m must be non-negative and finite [N s/m]"
-                    ),
-                ));
-            }
-            tangent_stiffness[f] = kt;
-            tangent_damping[f] = ct;
+            [mesh_stiffness[f], tangent_stiffness[f], tangent_damping[f]] =
+                self.linearized_flank(at, flank, penetration)?;
         }
+        let (stiffness, damping) =
+            self.linearized_matrices(at, tangent_stiffness, tangent_damping)?;
 
+        let pinion_fixed = at
+            .pinion_fixed
+            .unwrap_or(matches!(self.drive, PinionDrive::Prescribed(_)));
+        let free = (0..6)
+            .filter(|&j| !(pinion_fixed && j == coord::THETA_P))
+            .filter(|&j| !(at.rigid_bearings && j >= coord::X_P))
+            .collect();
+        Ok(LinearizedPair {
+            contact: at.contact,
+            penetration,
+            mass: self.mass_matrix(),
+            stiffness,
+            damping,
+            free,
+            mesh_stiffness,
+            tangent_stiffness,
+            tangent_damping,
+        })
+    }
+
+    /// The mesh stiffness, the contact law's tangent stiffness and its tangent damping of
+    /// `flank` for [`GearPair::linearize`] (the tangents 0 if the flank is open).
+    fn linearized_flank(
+        &self,
+        at: &Linearization,
+        flank: Flank,
+        penetration: f64,
+    ) -> Result<[f64; 3]> {
+        let eta = self.contact.half_backlash();
+        let k = match at.stiffness {
+            MeshStiffnessSource::Value(k) => k,
+            MeshStiffnessSource::PinionAngle(angle) => {
+                if !angle.is_finite() {
+                    return Err(Error::invalid(
+                        "pinion_angle",
+                        angle,
+                        "expected a finite pinion angle [rad]",
+                    ));
+                }
+                self.stiffness.stiffness(flank, angle)
+            }
+        };
+        if let Some(reason) = stiffness_problem(k) {
+            let reason = match at.stiffness {
+                MeshStiffnessSource::Value(_) => reason.to_string(),
+                MeshStiffnessSource::PinionAngle(angle) => format!(
+                    "the stiffness model gives this on the {flank:?} flank at pinion angle \
+                     {angle} rad; {reason}"
+                ),
+            };
+            return Err(Error::invalid("mesh_stiffness", k, reason));
+        }
+        if !at.contact.engages(flank) {
+            return Ok([k, 0.0, 0.0]);
+        }
+        let gap = flank.sign() * (eta + penetration);
+        if !self.contact.in_contact(flank, gap) {
+            return Err(Error::invalid(
+                "penetration",
+                penetration,
+                format!(
+                    "the {flank:?} flank is not in contact at this penetration (gap {gap} m \
+                     with half backlash {eta} m)"
+                ),
+            ));
+        }
+        let kt = self.contact.tangent_stiffness(flank, gap, k);
+        if !(kt >= 0.0 && kt.is_finite()) {
+            return Err(Error::invalid(
+                "tangent_stiffness",
+                kt,
+                format!(
+                    "the contact law's tangent stiffness on the {flank:?} flank at \
+                     penetration {penetration} m must be non-negative and finite [N/m]"
+                ),
+            ));
+        }
+        let ct = self.contact.tangent_damping(flank, gap, k);
+        if !(ct >= 0.0 && ct.is_finite()) {
+            return Err(Error::invalid(
+                "tangent_damping",
+                ct,
+                format!(
+                    "the contact law's tangent damping on the {flank:?} flank at \
+                     penetration {penetration} m must be non-negative and finite [N s/m]"
+                ),
+            ));
+        }
+        Ok([k, kt, ct])
+    }
+
+    /// The stiffness and damping matrices of [`GearPair::linearize`] from the closed flanks'
+    /// tangents.
+    fn linearized_matrices(
+        &self,
+        at: &Linearization,
+        tangent_stiffness: [f64; 2],
+        tangent_damping: [f64; 2],
+    ) -> Result<(Matrix6<f64>, Matrix6<f64>)> {
         let mut stiffness = Matrix6::zeros();
         let mut damping = Matrix6::zeros();
         for j in 0..4 {
@@ -500,24 +541,7 @@ impl GearPair {
             }
         }
 
-        let pinion_fixed = at
-            .pinion_fixed
-            .unwrap_or(matches!(self.drive, PinionDrive::Prescribed(_)));
-        let free = (0..6)
-            .filter(|&j| !(pinion_fixed && j == coord::THETA_P))
-            .filter(|&j| !(at.rigid_bearings && j >= coord::X_P))
-            .collect();
-        Ok(LinearizedPair {
-            contact: at.contact,
-            penetration,
-            mass: self.mass_matrix(),
-            stiffness,
-            damping,
-            free,
-            mesh_stiffness,
-            tangent_stiffness,
-            tangent_damping,
-        })
+        Ok((stiffness, damping))
     }
 
     /// The natural frequencies, damping ratios and mode shapes of the pair linearised about
