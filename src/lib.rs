@@ -89,7 +89,7 @@ pub use friction::{
     CoulombFriction, FlankLoad, LinearRampSharing, LoadSharing, SharingModel, SlidingSign,
     TabulatedSharing, UniformSharing,
 };
-pub use geometry::{ContactPairs, ContactZone, Flank, GearGeometry};
+pub use geometry::{ContactPairs, ContactZone, Flank, GearBlank, GearGeometry, Material};
 /// The linear-algebra crate of the matrices in the API ([`GearPair::mass_matrix`],
 /// [`pair::LinearizedPair`], [`pair::Mode::shape`]), re-exported so that its version always
 /// matches.
@@ -100,6 +100,10 @@ pub use pair::{
 };
 #[cfg(feature = "serde")]
 pub use scenario::Scenario;
+pub use stiffness::{
+    BODY_FIT_ANGLE, BODY_FIT_RATIO, DEFAULT_ZONE_POINTS, PotentialEnergyStiffness, ToothCompliance,
+    ToothProfile, hertzian_stiffness,
+};
 pub use stiffness::{
     ConstantStiffness, MeshStiffness, RectangularStiffness, StiffnessModel, TabulatedStiffness,
 };

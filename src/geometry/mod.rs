@@ -18,8 +18,10 @@
 //! Chen, Shao & Lim (2012), *Non-linear dynamic simulation of gear response under the idling
 //! condition*, Int. J. Automotive Technology 13(4), eqs. 1, 3c, 5-7 and 13.
 
+mod blank;
 mod flank;
 mod gear;
 
+pub use blank::{GearBlank, Material};
 pub use flank::{ContactPairs, ContactZone, Flank};
 pub use gear::GearGeometry;

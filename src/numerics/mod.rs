@@ -4,5 +4,7 @@
 
 pub(crate) mod fastmath;
 mod periodic;
+mod quadrature;
 
 pub(crate) use periodic::{PeriodicTable, cycle_phase, cycle_phase_inv};
+pub(crate) use quadrature::Quadrature;

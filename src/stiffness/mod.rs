@@ -10,6 +10,7 @@
 //! | [`ConstantStiffness`] | time-invariant, `K_mean = K_d (sigma - 1) + K_s (2 - sigma)` (paper eq. 16) |
 //! | [`RectangularStiffness`] | `K_d` in the double-tooth zone, `K_s` in the single-tooth zone |
 //! | [`TabulatedStiffness`] | a user curve over one mesh cycle (e.g. from a finite-element model) |
+//! | [`PotentialEnergyStiffness`] | from the teeth: potential-energy tooth compliances, body and Hertz, tabulated |
 //!
 //! Their constructors accept stiffnesses in `(0, 1e15]` N/m: real steel spur gear meshes
 //! are below `1e11 N/m`, and far stiffer ones overflow the contact force or make the
@@ -20,12 +21,18 @@
 //! Chen, Shao & Lim (2012), section 2.1, eqs. 2-7 and 16, Figure 3.
 
 mod constant;
+mod potential;
 mod rectangular;
 mod tabulated;
+mod tooth;
 
 pub use constant::ConstantStiffness;
+pub use potential::{DEFAULT_ZONE_POINTS, PotentialEnergyStiffness};
 pub use rectangular::RectangularStiffness;
 pub use tabulated::TabulatedStiffness;
+pub use tooth::{
+    BODY_FIT_ANGLE, BODY_FIT_RATIO, ToothCompliance, ToothProfile, hertzian_stiffness,
+};
 
 use crate::geometry::{Flank, GearGeometry};
 use std::sync::Arc;
@@ -136,6 +143,8 @@ model_enum! {
         Rectangular(RectangularStiffness),
         /// [`TabulatedStiffness`]: a curve over one mesh cycle.
         Tabulated(TabulatedStiffness),
+        /// [`PotentialEnergyStiffness`]: computed from the teeth, tabulated.
+        PotentialEnergy(PotentialEnergyStiffness),
     }
 }
 

@@ -5,3 +5,4 @@ mod contact;
 mod friction;
 mod geometry;
 mod stiffness;
+mod tooth;
