@@ -101,8 +101,9 @@ pub use pair::{
 #[cfg(feature = "serde")]
 pub use scenario::Scenario;
 pub use stiffness::{
-    BODY_FIT_ANGLE, BODY_FIT_RATIO, DEFAULT_ZONE_POINTS, PotentialEnergyStiffness, ToothCompliance,
-    ToothProfile, hertzian_stiffness,
+    BODY_FIT_ANGLE, BODY_FIT_RATIO, DEFAULT_ZONE_POINTS, ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS,
+    Iso6336Stiffness, PotentialEnergyStiffness, ToothCompliance, ToothProfile, hertzian_stiffness,
+    q_prime,
 };
 pub use stiffness::{
     ConstantStiffness, MeshStiffness, RectangularStiffness, StiffnessModel, TabulatedStiffness,

@@ -10,6 +10,7 @@
 //! | [`ConstantStiffness`] | time-invariant, `K_mean = K_d (sigma - 1) + K_s (2 - sigma)` (paper eq. 16) |
 //! | [`RectangularStiffness`] | `K_d` in the double-tooth zone, `K_s` in the single-tooth zone |
 //! | [`TabulatedStiffness`] | a user curve over one mesh cycle (e.g. from a finite-element model) |
+//! | [`Iso6336Stiffness`] | ISO 6336-1 method B `c'` and `c_gamma_alpha`, as a rectangular curve |
 //! | [`PotentialEnergyStiffness`] | from the teeth: potential-energy tooth compliances, body and Hertz, tabulated |
 //!
 //! Their constructors accept stiffnesses in `(0, 1e15]` N/m: real steel spur gear meshes
@@ -21,12 +22,14 @@
 //! Chen, Shao & Lim (2012), section 2.1, eqs. 2-7 and 16, Figure 3.
 
 mod constant;
+mod iso6336;
 mod potential;
 mod rectangular;
 mod tabulated;
 mod tooth;
 
 pub use constant::ConstantStiffness;
+pub use iso6336::{ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS, Iso6336Stiffness, q_prime};
 pub use potential::{DEFAULT_ZONE_POINTS, PotentialEnergyStiffness};
 pub use rectangular::RectangularStiffness;
 pub use tabulated::TabulatedStiffness;

@@ -4,5 +4,6 @@
 mod contact;
 mod friction;
 mod geometry;
+mod iso6336;
 mod stiffness;
 mod tooth;
