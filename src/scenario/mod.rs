@@ -6,11 +6,13 @@
 mod keys;
 mod parse;
 mod sections;
+mod teeth;
 
 pub use sections::{
     Bearings, Drive, Friction, GearLoad, Gears, Inertia, IntegratorName, LoadSharingName, Mesh,
     PerDirection, Run, StiffnessModelName,
 };
+pub use teeth::{BlankSection, MaterialSection};
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -49,7 +51,8 @@ use parse::{schema_error, syntax_error};
 /// damping = 1.8e5               # [N s/m], likewise
 ///
 /// [mesh]
-/// stiffness_model = "time_varying"  # or "constant" (K_mean of k_double and k_single)
+/// stiffness_model = "time_varying"  # or "constant" (K_mean of k_double and k_single),
+///                                   # "potential_energy" or "iso6336" (from [blank])
 /// k_double = 10.3e8             # [N/m]
 /// k_single = 6.2e8              # [N/m]
 /// damping = 67.0                # [N s/m]
@@ -109,6 +112,12 @@ pub struct Scenario {
     pub gear_load: GearLoad,
     /// Run settings.
     pub run: Run,
+    /// Gear material, for a stiffness from the teeth (optional; default steel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<MaterialSection>,
+    /// Gear blanks, for a stiffness from the teeth (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blank: Option<BlankSection>,
 }
 
 impl Scenario {
@@ -162,6 +171,8 @@ impl Scenario {
                 integrator: IntegratorName::Dopri5,
                 rk4_step: None,
             },
+            material: None,
+            blank: None,
         }
     }
 
@@ -292,6 +303,14 @@ impl Scenario {
                 ConstantStiffness::mean_of(&geometry, m.k_double, m.k_single)
                     .map_err(in_scenario)?
                     .into()
+            }
+            StiffnessModelName::PotentialEnergy | StiffnessModelName::Iso6336 => {
+                teeth::tooth_stiffness(
+                    m.stiffness_model == StiffnessModelName::PotentialEnergy,
+                    &geometry,
+                    self.material.as_ref(),
+                    self.blank.as_ref(),
+                )?
             }
         };
         let mut builder = GearPair::builder()

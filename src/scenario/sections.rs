@@ -64,6 +64,11 @@ pub enum StiffnessModelName {
     TimeVarying,
     /// The time-invariant `K_mean`.
     Constant,
+    /// Potential-energy stiffness from the teeth (needs `[blank]`; `k_double`, `k_single`
+    /// are not used).
+    PotentialEnergy,
+    /// ISO 6336-1 method B stiffness from the teeth (needs `[blank]`).
+    Iso6336,
 }
 
 /// `[mesh]`.

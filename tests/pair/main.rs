@@ -4,6 +4,7 @@
 
 mod accuracy;
 mod bad_input;
+mod from_teeth;
 mod inputs;
 mod limits;
 mod modes;

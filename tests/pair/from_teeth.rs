@@ -1,0 +1,106 @@
+//! A pair whose mesh stiffness comes from its teeth: it simulates, and it agrees with the
+//! same pair given the equivalent stiffness table by hand.
+
+use geardyn::{
+    Flank, GearBlank, GearGeometry, GearPair, Material, MeshStiffness, PotentialEnergyStiffness,
+    Simulation, TabulatedStiffness,
+};
+
+fn paper_pe() -> PotentialEnergyStiffness {
+    let blanks = [
+        GearBlank::new(0.020, 0.016).unwrap(),
+        GearBlank::new(0.020, 0.040).unwrap(),
+    ];
+    PotentialEnergyStiffness::new(&GearGeometry::table1(), blanks, [Material::steel(); 2]).unwrap()
+}
+
+/// The PE table written out by hand as a dense `TabulatedStiffness` (a near-vertical step
+/// where a pair leaves), for the same pair.
+fn by_hand(k: &PotentialEnergyStiffness) -> TabulatedStiffness {
+    let g = GearGeometry::table1();
+    let (tm, dz) = (g.mesh_angle(), g.double_contact_angle());
+    let n = 2000;
+    let mut angles: Vec<f64> = (0..=n).map(|i| dz * f64::from(i) / f64::from(n)).collect();
+    let mut values: Vec<f64> = angles
+        .iter()
+        .map(|&a| k.stiffness(Flank::Drive, a.min(dz * (1.0 - 1e-12))))
+        .collect();
+    for i in 0..=n {
+        let a = dz + 1e-12 * tm + (tm - dz - 1e-12 * tm) * f64::from(i) / f64::from(n);
+        angles.push(a);
+        values.push(k.stiffness(Flank::Drive, a.min(tm * (1.0 - 1e-12))));
+    }
+    TabulatedStiffness::new(&g, angles, values).unwrap()
+}
+
+#[test]
+fn a_pair_from_its_teeth_simulates_and_matches_its_table_given_by_hand() {
+    let k = paper_pe();
+    let sim = Simulation::new(0.05).sample_rate(20e3);
+    let ours = GearPair::builder()
+        .stiffness(k.clone())
+        .build()
+        .unwrap()
+        .simulate(&sim)
+        .unwrap();
+    let hand = GearPair::builder()
+        .stiffness(by_hand(&k))
+        .build()
+        .unwrap()
+        .simulate(&sim)
+        .unwrap();
+    assert_eq!(ours.len(), hand.len());
+    let amplitude = ours.dte().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = ours
+        .dte()
+        .iter()
+        .zip(hand.dte())
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(amplitude > 1e-6, "the pair moves: {amplitude}");
+    assert!(
+        worst < 1e-3 * amplitude,
+        "DTE differs by {worst} m of {amplitude} m"
+    );
+}
+
+#[cfg(feature = "serde")]
+#[test]
+fn scenario_with_a_stiffness_from_the_teeth() {
+    use geardyn::Scenario;
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/scenarios/paper.toml"
+    ))
+    .unwrap()
+    .replace(
+        "stiffness_model = \"time_varying\"",
+        "stiffness_model = \"potential_energy\"",
+    );
+    let with_blank = format!(
+        "{text}\n[material]\nyoungs_modulus = 206e9\npoisson_ratio = 0.3\ndensity = 7810.0\n\n\
+         [blank]\nface_width = [0.020, 0.020]\nbore_diameter = [0.016, 0.040]\n"
+    );
+    let s = Scenario::from_toml(&with_blank).unwrap();
+    let pair = s.pair().unwrap();
+    let k = paper_pe();
+    for theta in [0.0, 0.1, 0.2, 0.33] {
+        let got = pair.stiffness().stiffness(Flank::Coast, theta);
+        assert!((got / k.stiffness(Flank::Coast, theta) - 1.0).abs() < 1e-12);
+    }
+    assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s);
+    let iso =
+        Scenario::from_toml(&with_blank.replace("\"potential_energy\"", "\"iso6336\"")).unwrap();
+    assert!(iso.pair().is_ok());
+    // without [blank]: a named error
+    match Scenario::from_toml(&text).and_then(|s| s.pair()) {
+        Err(geardyn::Error::Scenario { key, .. }) => assert_eq!(key, "blank"),
+        other => panic!("expected a scenario error, got {other:?}"),
+    }
+    // a bad Poisson's ratio is named with its section
+    match Scenario::from_toml(&with_blank.replace("poisson_ratio = 0.3", "poisson_ratio = 0.7"))
+        .and_then(|s| s.pair())
+    {
+        Err(geardyn::Error::Scenario { key, .. }) => assert_eq!(key, "material.poisson_ratio"),
+        other => panic!("expected a scenario error, got {other:?}"),
+    }
+}
