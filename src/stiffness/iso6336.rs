@@ -9,10 +9,10 @@ pub const ISO_Q_COEFFICIENTS: [f64; 9] = [
     0.04723, 0.15551, 0.25791, -0.00635, -0.11654, -0.00193, -0.24188, 0.00529, 0.00182,
 ];
 
-/// Young's modulus of the steel the ISO stiffness values refer to [Pa].
+/// Young's modulus of the steel the ISO stiffness values refer to \[Pa\].
 pub const ISO_STEEL_MODULUS: f64 = 206e9;
 
-/// `1 N / (mm um)`, the unit of ISO 6336's stiffness per face width, in [N/m^2].
+/// `1 N / (mm um)`, the unit of ISO 6336's stiffness per face width, in \[N/m^2\].
 const ISO_UNIT: f64 = 1e9;
 
 /// ISO 6336-1 method B stiffness of a spur pair: the theoretical single-tooth stiffness
