@@ -6,6 +6,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use geardyn::ode::OdeSystem;
 use geardyn::{CoulombFriction, GearPair, Simulation};
+use geardyn::{GearBlank, GearGeometry, Material, PotentialEnergyStiffness};
 
 fn paper_pair(friction: CoulombFriction) -> GearPair {
     GearPair::builder().friction(friction).build().unwrap()
@@ -68,5 +69,39 @@ fn paper_case(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rhs, paper_case);
+/// The paper case with the potential-energy stiffness table in place of the rectangle
+/// (46.4 mm face width, so that its cycle mean is Table 1's `K_mean`), against the
+/// rectangular model: the table lookup must cost about what the rectangle costs.
+fn paper_case_pe_table(c: &mut Criterion) {
+    let width = 0.0464;
+    let blanks = [
+        GearBlank::new(width, 0.016).unwrap(),
+        GearBlank::new(width, 0.040).unwrap(),
+    ];
+    let pe = PotentialEnergyStiffness::new(&GearGeometry::table1(), blanks, [Material::steel(); 2])
+        .unwrap();
+    let pe_pair = GearPair::builder().stiffness(pe).build().unwrap();
+    let rect_pair = paper_pair(CoulombFriction::none());
+    let sim = Simulation::new(0.2).rtol(1e-6).atol(1e-12);
+    for (name, pair) in [("rectangular", &rect_pair), ("pe_table", &pe_pair)] {
+        let r = pair.simulate(&sim).unwrap();
+        println!(
+            "paper case, {name}: {} rhs evaluations, {} steps, {} events",
+            r.stats().rhs_evals,
+            r.stats().steps,
+            r.stats().events
+        );
+    }
+    let mut group = c.benchmark_group("stiffness_from_teeth");
+    group.sample_size(10);
+    group.bench_function("paper_0.2s_rectangular", |b| {
+        b.iter(|| black_box(rect_pair.simulate(black_box(&sim)).unwrap()))
+    });
+    group.bench_function("paper_0.2s_pe_table", |b| {
+        b.iter(|| black_box(pe_pair.simulate(black_box(&sim)).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rhs, paper_case, paper_case_pe_table);
 criterion_main!(benches);

@@ -25,6 +25,7 @@ mod constant;
 mod iso6336;
 mod potential;
 mod rectangular;
+mod relief;
 mod tabulated;
 mod tooth;
 
@@ -32,6 +33,7 @@ pub use constant::ConstantStiffness;
 pub use iso6336::{ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS, Iso6336Stiffness, q_prime};
 pub use potential::{DEFAULT_ZONE_POINTS, PotentialEnergyStiffness};
 pub use rectangular::RectangularStiffness;
+pub use relief::{ReliefShape, TipRelief, pair_separation};
 pub use tabulated::TabulatedStiffness;
 pub use tooth::{
     BODY_FIT_ANGLE, BODY_FIT_RATIO, ToothCompliance, ToothProfile, hertzian_stiffness,

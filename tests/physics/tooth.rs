@@ -370,3 +370,68 @@ fn bad_tooth_input_is_a_named_error() {
         PotentialEnergyStiffness::new(&GearGeometry::table1(), big_bore, [Material::steel(); 2]);
     assert_eq!(name(e.unwrap_err()), "bore_diameter");
 }
+
+mod relief {
+    use super::*;
+    use geardyn::analysis::loaded_transmission_error;
+    use geardyn::{ReliefShape, TipRelief};
+
+    #[test]
+    fn unmodified_loaded_te_is_force_over_stiffness() {
+        let k = paper_pe();
+        let g = GearGeometry::table1();
+        let torque = 20.0;
+        let f = torque / g.pinion_base_radius();
+        let te = loaded_transmission_error(&k, [None, None], Flank::Drive, torque, 200).unwrap();
+        assert_eq!(te.len(), 200);
+        for p in &te {
+            assert_relative_eq!(p.te, f / k.mesh_exact(p.angle), max_relative = 1e-12);
+            assert_relative_eq!(p.stiffness, k.mesh_exact(p.angle), max_relative = 1e-12);
+        }
+    }
+
+    #[test]
+    fn tip_relief_softens_the_mesh_entry_and_raises_the_loaded_te() {
+        let k = paper_pe();
+        let g = GearGeometry::table1();
+        let relief = TipRelief::new(10e-6, 1.0e-3, ReliefShape::Linear).unwrap();
+        let reliefs = [Some(&relief), Some(&relief)];
+        // light load: the entering pair (gear tip relieved 10 um) carries nothing yet
+        let light = loaded_transmission_error(&k, reliefs, Flank::Drive, 5.0, 100).unwrap();
+        let plain = loaded_transmission_error(&k, [None, None], Flank::Drive, 5.0, 100).unwrap();
+        assert_eq!(light[0].loaded_pairs, 1);
+        assert_eq!(plain[0].loaded_pairs, 2);
+        assert!(light[0].stiffness < 0.7 * plain[0].stiffness);
+        assert!(light[0].te > plain[0].te);
+        // mid single zone, outside both reliefs' extents: unchanged
+        let mid = 80;
+        let s = g.contact_pairs(light[mid].angle).positions()[0];
+        assert!(s - g.start_of_contact() > 1e-3 && g.end_of_contact() - s > 1e-3);
+        assert_relative_eq!(light[mid].te, plain[mid].te, max_relative = 1e-12);
+        // heavy load: every pair loaded, delta = (F + sum k e) / sum k
+        let heavy = loaded_transmission_error(&k, reliefs, Flank::Drive, 2000.0, 100).unwrap();
+        assert_eq!(heavy[0].loaded_pairs, 2);
+        let pos = g.contact_pairs(0.0);
+        let (s0, s1) = (pos.positions()[0], pos.positions()[1]);
+        let f = 2000.0 / g.pinion_base_radius();
+        let (k0, k1) = (k.single_pair(s0), k.single_pair(s1));
+        let e0 = relief.deviation(s0 - g.start_of_contact());
+        let e1 = relief.deviation(g.end_of_contact() - s1);
+        assert_relative_eq!(
+            heavy[0].te,
+            (f + k0 * e0 + k1 * e1) / (k0 + k1),
+            max_relative = 1e-12
+        );
+    }
+
+    #[test]
+    fn a_relief_longer_than_the_profile_is_a_named_error() {
+        let k = paper_pe();
+        let long = TipRelief::new(10e-6, 0.02, ReliefShape::Parabolic).unwrap();
+        match loaded_transmission_error(&k, [Some(&long), None], Flank::Drive, 5.0, 10) {
+            Err(geardyn::Error::InvalidParameter { name, .. }) => assert_eq!(name, "relief_extent"),
+            other => panic!("expected relief_extent, got {other:?}"),
+        }
+        assert!(TipRelief::new(-1e-6, 1e-3, ReliefShape::Linear).is_err());
+    }
+}
