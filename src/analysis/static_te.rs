@@ -2,7 +2,10 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::Flank;
-use crate::stiffness::{PotentialEnergyStiffness, TipRelief, pair_separation};
+use crate::stiffness::{
+    PotentialEnergyStiffness, StaticTransmissionError, TabulatedStiffness, TipRelief,
+    pair_separation,
+};
 
 /// One point of a quasi-static loaded transmission error curve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -99,4 +102,35 @@ pub fn loaded_transmission_error(
             }
         })
         .collect())
+}
+
+/// The mesh of a tip-relieved PE pair linearised at a nominal pinion torque, for the
+/// dynamic model: the tangent stiffness `K_t(theta)` of the loaded pairs as a
+/// [`TabulatedStiffness`] and the excitation `e(theta) = delta(theta) - F / K_t(theta)`
+/// as a [`StaticTransmissionError`], both over `points + 1` angles of one mesh cycle, so
+/// that `K_t (delta - e) = F` at the nominal load. Without relief `e = 0` and `K_t` is the
+/// PE curve.
+///
+/// # Errors
+///
+/// As [`loaded_transmission_error`]; the tables' errors.
+pub fn relieved_mesh(
+    model: &PotentialEnergyStiffness,
+    reliefs: [Option<&TipRelief>; 2],
+    torque: f64,
+    points: usize,
+) -> Result<(TabulatedStiffness, StaticTransmissionError)> {
+    let mut te = loaded_transmission_error(model, reliefs, Flank::Drive, torque, points)?;
+    let g = crate::stiffness::MeshStiffness::geometry(model).expect("the PE model has a geometry");
+    let mut last = te[0];
+    last.angle = g.mesh_angle();
+    te.push(last);
+    let force = torque / g.pinion_base_radius();
+    let angles: Vec<f64> = te.iter().map(|p| p.angle).collect();
+    let k: Vec<f64> = te.iter().map(|p| p.stiffness).collect();
+    let e: Vec<f64> = te.iter().map(|p| p.te - force / p.stiffness).collect();
+    Ok((
+        TabulatedStiffness::new(g, angles.clone(), k)?,
+        StaticTransmissionError::from_table(g, angles, e)?,
+    ))
 }

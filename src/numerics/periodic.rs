@@ -123,6 +123,15 @@ impl PeriodicTable {
         v0 + (v1 - v0) * ((r - a0) / (a1 - a0))
     }
 
+    /// The slope of the interpolant at `angle` (that of the segment holding it).
+    #[inline]
+    pub(crate) fn slope(&self, angle: f64) -> f64 {
+        let r = cycle_phase(angle, self.period);
+        let n = self.angles.len();
+        let i = self.angles.partition_point(|&a| a <= r).clamp(1, n - 1);
+        (self.values[i] - self.values[i - 1]) / (self.angles[i] - self.angles[i - 1])
+    }
+
     /// Whether the curve jumps at the cycle boundary (its first and last values differ).
     pub(crate) fn jumps_at_origin(&self) -> bool {
         self.values[0] != self.values[self.values.len() - 1]

@@ -7,7 +7,9 @@ use crate::contact::{ContactLaw, ContactModel, DionContact};
 use crate::error::{Error, Result};
 use crate::friction::{CoulombFriction, LinearRampSharing, SharingModel};
 use crate::geometry::{Flank, GearGeometry};
-use crate::stiffness::{MeshStiffness, RectangularStiffness, StiffnessModel};
+use crate::stiffness::{
+    MeshStiffness, RectangularStiffness, StaticTransmissionError, StiffnessModel,
+};
 
 /// Builder of a [`GearPair`]; start from [`GearPair::builder`].
 ///
@@ -29,6 +31,7 @@ pub struct GearPairBuilder {
     shaft_damping: f64,
     drag_torque: f64,
     drive: PinionDrive,
+    transmission_error: Option<StaticTransmissionError>,
 }
 
 impl GearPair {
@@ -50,6 +53,7 @@ impl GearPair {
     /// | [`shaft_damping`](GearPairBuilder::shaft_damping) | C_s = 0.025 N m s/rad |
     /// | [`drag_torque`](GearPairBuilder::drag_torque) | T_s = 0 N m |
     /// | [`drive`](GearPairBuilder::drive) | [`PrescribedMotion::paper`]: 1000 rpm, A = 1000 rad/s^2, f_e = 30 Hz |
+    /// | [`transmission_error`](GearPairBuilder::transmission_error) | none |
     ///
     /// # Examples
     /// ```
@@ -76,6 +80,7 @@ impl GearPair {
             shaft_damping: 0.025,
             drag_torque: 0.0,
             drive: PinionDrive::Prescribed(PrescribedMotion::paper()),
+            transmission_error: None,
         }
     }
 }
@@ -166,6 +171,12 @@ impl GearPairBuilder {
     /// Constant drag torque `T_s` on the gear \[N m\], resisting forward rotation.
     pub fn drag_torque(mut self, torque: f64) -> Self {
         self.drag_torque = torque;
+        self
+    }
+    /// A static transmission-error excitation `e_f` entering each flank's gap (tip
+    /// relief, errors; see [`StaticTransmissionError`]). Default: none.
+    pub fn transmission_error(mut self, excitation: StaticTransmissionError) -> Self {
+        self.transmission_error = Some(excitation);
         self
     }
     /// The pinion drive: a [`PrescribedMotion`] or a [`PinionDrive::torque`].
@@ -357,6 +368,7 @@ impl GearPairBuilder {
             inv_mass: [1.0 / self.mass[0], 1.0 / self.mass[1]],
             inv_rgb: 1.0 / rgb,
             has_friction,
+            transmission_error: self.transmission_error,
         })
     }
 

@@ -10,7 +10,7 @@ use crate::contact::{ContactLaw, ContactModel};
 use crate::friction::{CoulombFriction, FlankLoad, SharingModel};
 use crate::geometry::{Flank, GearGeometry};
 use crate::ode::OdeSystem;
-use crate::stiffness::{MeshStiffness, StiffnessModel};
+use crate::stiffness::{MeshStiffness, StaticTransmissionError, StiffnessModel};
 
 /// A lateral-torsional spur gear pair with backlash (6 degrees of freedom).
 ///
@@ -71,6 +71,8 @@ pub struct GearPair {
     pub(crate) inv_mass: [f64; 2],
     pub(crate) inv_rgb: f64,
     pub(crate) has_friction: bool,
+    /// The static transmission-error excitation, if any (`docs/theory.md` section 10.5).
+    pub(crate) transmission_error: Option<StaticTransmissionError>,
 }
 
 impl fmt::Debug for GearPair {
@@ -289,6 +291,10 @@ impl GearPair {
         want_stiffness: bool,
         force: &mut [f64; 6],
     ) -> ([f64; 2], [f64; 2]) {
+        let (gap, rate) = match &self.transmission_error {
+            None => (gap, rate),
+            Some(te) => te.adjust(theta_p, qdot[0], gap, rate),
+        };
         let mut normal = [0.0; 2];
         let mut k = [0.0; 2];
         for (f, &flank) in Flank::BOTH.iter().enumerate() {

@@ -63,7 +63,11 @@ impl OdeSystem<f64> for GearPair {
     }
 
     fn events(&self, t: f64, y: &[f64], g: &mut [f64]) {
-        let (gap, _) = self.gaps_from_state(y);
+        let (mut gap, rate) = self.gaps_from_state(y);
+        if let Some(te) = &self.transmission_error {
+            let (angle, speed) = self.pinion(t, y);
+            gap = te.adjust(angle, speed, gap, rate).0;
+        }
         let u = Flank::BOTH.map(|flank| self.contact.penetration(flank, gap[flank.index()]));
         let theta_p = match self.drive {
             PinionDrive::Torque(_) => self.pinion(t, y).0,

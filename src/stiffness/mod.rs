@@ -22,6 +22,7 @@
 //! Chen, Shao & Lim (2012), section 2.1, eqs. 2-7 and 16, Figure 3.
 
 mod constant;
+mod excitation;
 mod iso6336;
 mod potential;
 mod rectangular;
@@ -30,6 +31,7 @@ mod tabulated;
 mod tooth;
 
 pub use constant::ConstantStiffness;
+pub use excitation::StaticTransmissionError;
 pub use iso6336::{ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS, Iso6336Stiffness, q_prime};
 pub use potential::{DEFAULT_ZONE_POINTS, PotentialEnergyStiffness};
 pub use rectangular::RectangularStiffness;

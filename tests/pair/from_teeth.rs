@@ -104,3 +104,35 @@ fn scenario_with_a_stiffness_from_the_teeth() {
         other => panic!("expected a scenario error, got {other:?}"),
     }
 }
+
+/// Tip relief lowers the force peaks at mesh entry of a loaded pair: the paper's drive
+/// with a 100 N m drag on the gear, PE stiffness linearised at that load, with and without
+/// a 5 um linear tip relief over 1 mm on both gears.
+#[test]
+fn tip_relief_lowers_the_mesh_entry_force() {
+    use geardyn::analysis::relieved_mesh;
+    use geardyn::{ReliefShape, TipRelief};
+    let k = paper_pe();
+    let g = GearGeometry::table1();
+    let drag = 100.0;
+    let pinion_torque = drag * g.pinion_base_radius() / g.gear_base_radius();
+    let relief = TipRelief::new(5e-6, 1.0e-3, ReliefShape::Linear).unwrap();
+    let sim = Simulation::new(0.15).sample_rate(200e3);
+    let peak = |reliefs: [Option<&TipRelief>; 2]| {
+        let (stiffness, te) = relieved_mesh(&k, reliefs, pinion_torque, 400).unwrap();
+        let r = GearPair::builder()
+            .stiffness(stiffness)
+            .transmission_error(te)
+            .drag_torque(drag)
+            .build()
+            .unwrap()
+            .simulate(&sim)
+            .unwrap();
+        let from = r.t().iter().position(|&t| t >= 0.05).unwrap();
+        r.force_drive()[from..].iter().fold(0.0f64, |m, f| m.max(*f))
+    };
+    let plain = peak([None, None]);
+    let relieved = peak([Some(&relief), Some(&relief)]);
+    eprintln!("RELIEF peak drive force: plain {plain:.1} N, relieved {relieved:.1} N");
+    assert!(relieved < 0.9 * plain, "plain {plain} N, relieved {relieved} N");
+}
