@@ -36,7 +36,35 @@ fn rhs(c: &mut Criterion) {
             })
         });
     }
+    // The same state with the PE stiffness table (the paper case of `paper_case_pe_table`).
+    let pe = GearPair::builder()
+        .stiffness(pe_table())
+        .friction(CoulombFriction::none())
+        .build()
+        .unwrap();
+    let mut y = pe.initial_state();
+    y[0] = -(pe.half_backlash() + 2e-6);
+    y[3] = 1e-7;
+    y[5] = -1e-3;
+    y[6] = 1e-4;
+    let mut dy = vec![0.0; y.len()];
+    group.bench_function("mu=0_pe_table", |b| {
+        b.iter(|| {
+            pe.rhs(black_box(0.0123), black_box(&y), &mut dy);
+            black_box(&dy);
+        })
+    });
     group.finish();
+}
+
+/// The PE stiffness of the paper's gears, 46.4 mm wide (cycle mean = Table 1's `K_mean`).
+fn pe_table() -> PotentialEnergyStiffness {
+    let width = 0.0464;
+    let blanks = [
+        GearBlank::new(width, 0.016).unwrap(),
+        GearBlank::new(width, 0.040).unwrap(),
+    ];
+    PotentialEnergyStiffness::new(&GearGeometry::table1(), blanks, [Material::steel(); 2]).unwrap()
 }
 
 fn paper_case(c: &mut Criterion) {
@@ -73,14 +101,11 @@ fn paper_case(c: &mut Criterion) {
 /// (46.4 mm face width, so that its cycle mean is Table 1's `K_mean`), against the
 /// rectangular model: the table lookup must cost about what the rectangle costs.
 fn paper_case_pe_table(c: &mut Criterion) {
-    let width = 0.0464;
-    let blanks = [
-        GearBlank::new(width, 0.016).unwrap(),
-        GearBlank::new(width, 0.040).unwrap(),
-    ];
-    let pe = PotentialEnergyStiffness::new(&GearGeometry::table1(), blanks, [Material::steel(); 2])
+    let pe_pair = GearPair::builder()
+        .stiffness(pe_table())
+        .friction(CoulombFriction::none())
+        .build()
         .unwrap();
-    let pe_pair = GearPair::builder().stiffness(pe).build().unwrap();
     let rect_pair = paper_pair(CoulombFriction::none());
     let sim = Simulation::new(0.2).rtol(1e-6).atol(1e-12);
     for (name, pair) in [("rectangular", &rect_pair), ("pe_table", &pe_pair)] {

@@ -17,10 +17,11 @@ mod plot;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use geardyn::analysis::loaded_transmission_error;
 use geardyn::signal::{Window, amplitude_spectrum};
 use geardyn::{
     Flank, GearBlank, GearGeometry, GearPair, Iso6336Stiffness, Material, MeshStiffness,
-    PotentialEnergyStiffness, RectangularStiffness, Response, Simulation,
+    PotentialEnergyStiffness, RectangularStiffness, ReliefShape, Response, Simulation, TipRelief,
 };
 use plot::{Area, PlotResult};
 
@@ -205,6 +206,104 @@ fn stiffness_plots(
     Ok(())
 }
 
+/// Loaded TE and tangent stiffness over two mesh cycles with and without tip relief.
+fn relief_plots(case: &Case, written: &mut Vec<PathBuf>) -> Result<(), Box<dyn std::error::Error>> {
+    let g = &case.geometry;
+    let pe = PotentialEnergyStiffness::new(g, case.blanks, [Material::steel(); 2])?;
+    let relief = TipRelief::new(
+        5e-6,
+        0.2 * (g.end_of_contact() - g.start_of_contact()),
+        ReliefShape::Parabolic,
+    )?;
+    // a line load of 300 N/mm
+    let torque = 3e5 * case.blanks[0].face_width() * g.pinion_base_radius();
+    let n = 500;
+    let plain = loaded_transmission_error(&pe, [None, None], Flank::Drive, torque, n)?;
+    let relieved =
+        loaded_transmission_error(&pe, [Some(&relief), Some(&relief)], Flank::Drive, torque, n)?;
+    let mean =
+        |v: &[geardyn::analysis::LoadedTe]| v.iter().map(|p| p.te).sum::<f64>() / v.len() as f64;
+    let ptp = |v: &[geardyn::analysis::LoadedTe]| {
+        let (lo, hi) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.te), hi.max(p.te))
+            });
+        hi - lo
+    };
+    println!(
+        "  loaded TE at T_p = {torque:.1} N m: unmodified mean {:.3} um, peak-to-peak {:.3} um; \
+        with {:.0} um x {:.2} mm parabolic tip relief mean {:.3} um, peak-to-peak {:.3} um",
+        mean(&plain) * 1e6,
+        ptp(&plain) * 1e6,
+        relief.amount() * 1e6,
+        relief.extent() * 1e3,
+        mean(&relieved) * 1e6,
+        ptp(&relieved) * 1e6
+    );
+    let tm = g.mesh_angle();
+    let two = |v: &[geardyn::analysis::LoadedTe],
+               f: fn(&geardyn::analysis::LoadedTe) -> f64|
+     -> Vec<(f64, f64)> {
+        (0..2)
+            .flat_map(|c| {
+                v.iter()
+                    .map(move |p| ((p.angle + f64::from(c) * tm).to_degrees(), f(p)))
+            })
+            .collect()
+    };
+    let mut csv = String::from("theta_rad,te_plain_m,te_relieved_m,k_plain,k_relieved\n");
+    for (a, b) in plain.iter().zip(&relieved) {
+        writeln!(
+            csv,
+            "{},{},{},{},{}",
+            a.angle, a.te, b.te, a.stiffness, b.stiffness
+        )?;
+    }
+    let path = Path::new(OUT_DIR).join(format!("{}_relief.csv", case.name));
+    std::fs::write(&path, csv)?;
+    written.push(path);
+    let panels = vec![
+        (
+            format!("loaded TE at T_p = {torque:.1} N m"),
+            "phase angle [deg]",
+            "TE [um]",
+            vec![
+                ("unmodified".to_string(), 0, two(&plain, |p| p.te * 1e6)),
+                (
+                    "parabolic tip relief".to_string(),
+                    1,
+                    two(&relieved, |p| p.te * 1e6),
+                ),
+            ],
+        ),
+        (
+            "tangent mesh stiffness (loaded pairs)".to_string(),
+            "phase angle [deg]",
+            "K [1e8 N/m]",
+            vec![
+                (
+                    "unmodified".to_string(),
+                    0,
+                    two(&plain, |p| p.stiffness / 1e8),
+                ),
+                (
+                    "parabolic tip relief".to_string(),
+                    1,
+                    two(&relieved, |p| p.stiffness / 1e8),
+                ),
+            ],
+        ),
+    ];
+    figure(
+        &format!("{}_relief.svg", case.name),
+        &format!("Tip relief: {}", case.name),
+        panels,
+        written,
+    )?;
+    Ok(())
+}
+
 fn dte_um(r: &Response, from: f64) -> Vec<(f64, f64)> {
     r.t()
         .iter()
@@ -292,6 +391,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut written = Vec::new();
     for case in cases()? {
         stiffness_plots(&case, &mut written)?;
+        relief_plots(&case, &mut written)?;
     }
     paper_case(&mut written)?;
     println!("wrote:");

@@ -129,10 +129,15 @@ fn tip_relief_lowers_the_mesh_entry_force() {
             .simulate(&sim)
             .unwrap();
         let from = r.t().iter().position(|&t| t >= 0.05).unwrap();
-        r.force_drive()[from..].iter().fold(0.0f64, |m, f| m.max(*f))
+        r.force_drive()[from..]
+            .iter()
+            .fold(0.0f64, |m, f| m.max(*f))
     };
     let plain = peak([None, None]);
     let relieved = peak([Some(&relief), Some(&relief)]);
     eprintln!("RELIEF peak drive force: plain {plain:.1} N, relieved {relieved:.1} N");
-    assert!(relieved < 0.9 * plain, "plain {plain} N, relieved {relieved} N");
+    assert!(
+        relieved < 0.9 * plain,
+        "plain {plain} N, relieved {relieved} N"
+    );
 }
