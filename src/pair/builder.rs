@@ -6,9 +6,10 @@ use super::model::GearPair;
 use crate::contact::{ContactLaw, ContactModel, DionContact};
 use crate::error::{Error, Result};
 use crate::friction::{CoulombFriction, LinearRampSharing, SharingModel};
-use crate::geometry::{Flank, GearGeometry};
+use crate::geometry::{Flank, GearBlank, GearGeometry, Material};
 use crate::stiffness::{
-    MeshStiffness, RectangularStiffness, StaticTransmissionError, StiffnessModel,
+    MeshStiffness, PotentialEnergyStiffness, RectangularStiffness, StaticTransmissionError,
+    StiffnessModel,
 };
 
 /// Builder of a [`GearPair`]; start from [`GearPair::builder`].
@@ -32,6 +33,7 @@ pub struct GearPairBuilder {
     drag_torque: f64,
     drive: PinionDrive,
     transmission_error: Option<StaticTransmissionError>,
+    blanks: Option<([GearBlank; 2], [Material; 2])>,
 }
 
 impl GearPair {
@@ -54,6 +56,7 @@ impl GearPair {
     /// | [`drag_torque`](GearPairBuilder::drag_torque) | T_s = 0 N m |
     /// | [`drive`](GearPairBuilder::drive) | [`PrescribedMotion::paper`]: 1000 rpm, A = 1000 rad/s^2, f_e = 30 Hz |
     /// | [`transmission_error`](GearPairBuilder::transmission_error) | none |
+    /// | [`blanks`](GearPairBuilder::blanks) | none (inertias, masses and stiffness as above) |
     ///
     /// # Examples
     /// ```
@@ -81,6 +84,7 @@ impl GearPair {
             drag_torque: 0.0,
             drive: PinionDrive::Prescribed(PrescribedMotion::paper()),
             transmission_error: None,
+            blanks: None,
         }
     }
 }
@@ -173,6 +177,14 @@ impl GearPairBuilder {
         self.drag_torque = torque;
         self
     }
+    /// Gear blanks and materials `[pinion, gear]`: at [`build`](Self::build) they replace
+    /// the inertias and masses by the blanks' (hollow cylinders out to the pitch circles,
+    /// [`GearBlank::mass`], [`GearBlank::polar_inertia`]), and, unless a stiffness model is
+    /// set, make the stiffness the [`PotentialEnergyStiffness`] of the pair's geometry.
+    pub fn blanks(mut self, blanks: [GearBlank; 2], materials: [Material; 2]) -> Self {
+        self.blanks = Some((blanks, materials));
+        self
+    }
     /// A static transmission-error excitation `e_f` entering each flank's gap (tip
     /// relief, errors; see [`StaticTransmissionError`]). Default: none.
     pub fn transmission_error(mut self, excitation: StaticTransmissionError) -> Self {
@@ -219,7 +231,8 @@ impl GearPairBuilder {
     /// model's constructor; a stiffness model with jump angles whose period is not the
     /// pair's mesh angle or whose jump angles fall outside one period; a contact law whose
     /// zone boundaries do not start at 0 or are not strictly increasing.
-    pub fn build(self) -> Result<GearPair> {
+    pub fn build(mut self) -> Result<GearPair> {
+        self.apply_blanks()?;
         let positive = |name: &'static str, v: f64| -> Result<()> {
             if v > 0.0 && v.is_finite() {
                 Ok(())
@@ -370,6 +383,23 @@ impl GearPairBuilder {
             has_friction,
             transmission_error: self.transmission_error,
         })
+    }
+
+    /// Inertias, masses and (unless set) the PE stiffness from the blanks, if given.
+    fn apply_blanks(&mut self) -> Result<()> {
+        if let Some((blanks, materials)) = self.blanks {
+            let d = [
+                2.0 * self.geometry.pinion_pitch_radius(),
+                2.0 * self.geometry.gear_pitch_radius(),
+            ];
+            self.inertia = [0, 1].map(|j| blanks[j].polar_inertia(&materials[j], d[j]));
+            self.mass = [0, 1].map(|j| blanks[j].mass(&materials[j], d[j]));
+            if self.stiffness.is_none() {
+                let pe = PotentialEnergyStiffness::new(&self.geometry, blanks, materials)?;
+                self.stiffness = Some(pe.into());
+            }
+        }
+        Ok(())
     }
 
     /// The cross-field checks of the quantities derived from the inertias, masses,

@@ -141,3 +141,30 @@ fn tip_relief_lowers_the_mesh_entry_force() {
         "plain {plain} N, relieved {relieved} N"
     );
 }
+
+/// Geometry, blanks and material alone: inertias and masses from the blanks, the PE
+/// stiffness by default.
+#[test]
+fn a_pair_from_geometry_blanks_and_material_alone() {
+    let g = GearGeometry::table1();
+    let blanks = [
+        GearBlank::new(0.020, 0.016).unwrap(),
+        GearBlank::new(0.020, 0.040).unwrap(),
+    ];
+    let steel = Material::steel();
+    let pair = GearPair::builder()
+        .geometry(g.clone())
+        .blanks(blanks, [steel; 2])
+        .build()
+        .unwrap();
+    let m = blanks[0].mass(&steel, 2.0 * g.pinion_pitch_radius());
+    assert!((pair.masses()[0] / m - 1.0).abs() < 1e-12);
+    let k = paper_pe();
+    assert!(
+        (pair.stiffness().stiffness(Flank::Drive, 0.01) / k.stiffness(Flank::Drive, 0.01) - 1.0)
+            .abs()
+            < 1e-12
+    );
+    let r = pair.simulate(&Simulation::new(0.02)).unwrap();
+    assert!(r.dte().iter().all(|d| d.is_finite()));
+}
