@@ -12,7 +12,7 @@ pub use sections::{
     Bearings, Drive, Friction, GearLoad, Gears, Inertia, IntegratorName, LoadSharingName, Mesh,
     PerDirection, Run, StiffnessModelName,
 };
-pub use teeth::{BlankSection, MaterialSection};
+pub use teeth::{BlankSection, MaterialSection, ModificationSection, ReliefShapeName};
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -118,6 +118,9 @@ pub struct Scenario {
     /// Gear blanks, for a stiffness from the teeth (optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub blank: Option<BlankSection>,
+    /// Tip relief, for the potential-energy stiffness (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modification: Option<ModificationSection>,
 }
 
 impl Scenario {
@@ -173,6 +176,7 @@ impl Scenario {
             },
             material: None,
             blank: None,
+            modification: None,
         }
     }
 
@@ -293,6 +297,7 @@ impl Scenario {
             d.theta_p0,
         )
         .map_err(in_scenario)?;
+        let mut excitation = None;
         let stiffness: StiffnessModel = match m.stiffness_model {
             StiffnessModelName::TimeVarying => {
                 RectangularStiffness::new(&geometry, m.k_double, m.k_single)
@@ -305,12 +310,15 @@ impl Scenario {
                     .into()
             }
             StiffnessModelName::PotentialEnergy | StiffnessModelName::Iso6336 => {
-                teeth::tooth_stiffness(
+                let (k, te) = teeth::tooth_stiffness(
                     m.stiffness_model == StiffnessModelName::PotentialEnergy,
                     &geometry,
                     self.material.as_ref(),
                     self.blank.as_ref(),
-                )?
+                    self.modification.as_ref(),
+                )?;
+                excitation = te;
+                k
             }
         };
         let mut builder = GearPair::builder()
@@ -325,6 +333,9 @@ impl Scenario {
             .shaft_damping(self.gear_load.shaft_damping)
             .drag_torque(self.gear_load.drag_torque)
             .drive(motion);
+        if let Some(te) = excitation {
+            builder = builder.transmission_error(te);
+        }
         builder = match f.load_sharing {
             LoadSharingName::LinearRamp => builder.load_sharing(LinearRampSharing),
             LoadSharingName::Uniform => builder.load_sharing(UniformSharing),

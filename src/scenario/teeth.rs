@@ -4,9 +4,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::keys::in_scenario;
+use crate::analysis::relieved_mesh;
 use crate::error::{Error, Result};
 use crate::geometry::{GearBlank, GearGeometry, Material};
-use crate::stiffness::{Iso6336Stiffness, PotentialEnergyStiffness, StiffnessModel};
+use crate::stiffness::{
+    Iso6336Stiffness, PotentialEnergyStiffness, ReliefShape, StaticTransmissionError,
+    StiffnessModel, TipRelief,
+};
 
 /// `[material]`: one material for both gears (default: steel, 206 GPa, 0.3, 7810 kg/m^3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,6 +44,34 @@ pub struct BlankSection {
     pub profile_shift: [f64; 2],
 }
 
+/// Relief shape of a scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReliefShapeName {
+    /// Straight relief.
+    Linear,
+    /// Parabolic relief.
+    Parabolic,
+}
+
+/// `[modification]`: tip relief of each gear `[pinion, gear]`, for the PE model; the
+/// relieved mesh is linearised at `nominal_torque` (`analysis::relieved_mesh`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModificationSection {
+    /// Tip relief amounts `C_a` \[m\].
+    pub tip_relief: [f64; 2],
+    /// Relief extents along the line of action from the tip \[m\].
+    pub relief_extent: [f64; 2],
+    /// Relief shape.
+    pub shape: ReliefShapeName,
+    /// Pinion torque at which the relieved mesh is linearised \[N m\].
+    pub nominal_torque: f64,
+}
+
+/// Points per mesh cycle of a relieved mesh's tables.
+const RELIEF_POINTS: usize = 400;
+
 fn key(e: Error, section: &str) -> Error {
     match in_scenario(e) {
         Error::Scenario { key, reason } if !key.contains('.') => Error::Scenario {
@@ -56,7 +88,8 @@ pub(super) fn tooth_stiffness(
     geometry: &GearGeometry,
     material: Option<&MaterialSection>,
     blank: Option<&BlankSection>,
-) -> Result<StiffnessModel> {
+    modification: Option<&ModificationSection>,
+) -> Result<(StiffnessModel, Option<StaticTransmissionError>)> {
     let material = match material {
         Some(m) => Material::new(m.youngs_modulus, m.poisson_ratio, m.density)
             .map_err(|e| key(e, "material"))?,
@@ -79,14 +112,37 @@ pub(super) fn tooth_stiffness(
         one(0).map_err(|e| key(e, "blank"))?,
         one(1).map_err(|e| key(e, "blank"))?,
     ];
-    let model: StiffnessModel = if potential_energy {
-        PotentialEnergyStiffness::new(geometry, blanks, [material; 2])
-            .map_err(|e| key(e, "blank"))?
-            .into()
-    } else {
-        Iso6336Stiffness::new(geometry, blanks, [material; 2])
-            .map_err(|e| key(e, "blank"))?
-            .into()
+    if !potential_energy {
+        if modification.is_some() {
+            return Err(Error::Scenario {
+                key: "modification".to_string(),
+                reason: "tip relief needs stiffness_model = \"potential_energy\"".to_string(),
+            });
+        }
+        let iso =
+            Iso6336Stiffness::new(geometry, blanks, [material; 2]).map_err(|e| key(e, "blank"))?;
+        return Ok((iso.into(), None));
+    }
+    let pe = PotentialEnergyStiffness::new(geometry, blanks, [material; 2])
+        .map_err(|e| key(e, "blank"))?;
+    let Some(m) = modification else {
+        return Ok((pe.into(), None));
     };
-    Ok(model)
+    let shape = match m.shape {
+        ReliefShapeName::Linear => ReliefShape::Linear,
+        ReliefShapeName::Parabolic => ReliefShape::Parabolic,
+    };
+    let relief = |j: usize| TipRelief::new(m.tip_relief[j], m.relief_extent[j], shape);
+    let reliefs = [
+        relief(0).map_err(|e| key(e, "modification"))?,
+        relief(1).map_err(|e| key(e, "modification"))?,
+    ];
+    let (k, te) = relieved_mesh(
+        &pe,
+        [Some(&reliefs[0]), Some(&reliefs[1])],
+        m.nominal_torque,
+        RELIEF_POINTS,
+    )
+    .map_err(|e| key(e, "modification"))?;
+    Ok((k.into(), Some(te)))
 }

@@ -168,3 +168,40 @@ fn a_pair_from_geometry_blanks_and_material_alone() {
     let r = pair.simulate(&Simulation::new(0.02)).unwrap();
     assert!(r.dte().iter().all(|d| d.is_finite()));
 }
+
+#[cfg(feature = "serde")]
+#[test]
+fn scenario_with_tip_relief() {
+    use geardyn::Scenario;
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/scenarios/paper.toml"
+    ))
+    .unwrap()
+    .replace(
+        "stiffness_model = \"time_varying\"",
+        "stiffness_model = \"potential_energy\"",
+    );
+    let base =
+        format!("{text}\n[blank]\nface_width = [0.020, 0.020]\nbore_diameter = [0.016, 0.040]\n");
+    let relieved = format!(
+        "{base}\n[modification]\ntip_relief = [5e-6, 5e-6]\nrelief_extent = [1e-3, 1e-3]\n\
+         shape = \"linear\"\nnominal_torque = 5.0\n"
+    );
+    let s = Scenario::from_toml(&relieved).unwrap();
+    assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s);
+    let pair = s.pair().unwrap();
+    let plain = Scenario::from_toml(&base).unwrap().pair().unwrap();
+    // light relief softens the mesh entry (phase 0) at the nominal load
+    let entry = |p: &GearPair| p.stiffness().stiffness(Flank::Drive, 1e-6);
+    assert!(entry(&pair) < entry(&plain));
+    match Scenario::from_toml(&relieved.replace(
+        "relief_extent = [1e-3, 1e-3]",
+        "relief_extent = [1e-3, 0.05]",
+    ))
+    .and_then(|s| s.pair())
+    {
+        Err(geardyn::Error::Scenario { key, .. }) => assert_eq!(key, "modification.relief_extent"),
+        other => panic!("expected a scenario error, got {other:?}"),
+    }
+}
