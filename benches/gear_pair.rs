@@ -6,6 +6,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use geardyn::ode::OdeSystem;
 use geardyn::{CoulombFriction, GearPair, Simulation};
+use geardyn::{GearBlank, GearGeometry, Material, PotentialEnergyStiffness};
 
 fn paper_pair(friction: CoulombFriction) -> GearPair {
     GearPair::builder().friction(friction).build().unwrap()
@@ -35,7 +36,35 @@ fn rhs(c: &mut Criterion) {
             })
         });
     }
+    // The same state with the PE stiffness table (the paper case of `paper_case_pe_table`).
+    let pe = GearPair::builder()
+        .stiffness(pe_table())
+        .friction(CoulombFriction::none())
+        .build()
+        .unwrap();
+    let mut y = pe.initial_state();
+    y[0] = -(pe.half_backlash() + 2e-6);
+    y[3] = 1e-7;
+    y[5] = -1e-3;
+    y[6] = 1e-4;
+    let mut dy = vec![0.0; y.len()];
+    group.bench_function("mu=0_pe_table", |b| {
+        b.iter(|| {
+            pe.rhs(black_box(0.0123), black_box(&y), &mut dy);
+            black_box(&dy);
+        })
+    });
     group.finish();
+}
+
+/// The PE stiffness of the paper's gears, 46.4 mm wide (cycle mean = Table 1's `K_mean`).
+fn pe_table() -> PotentialEnergyStiffness {
+    let width = 0.0464;
+    let blanks = [
+        GearBlank::new(width, 0.016).unwrap(),
+        GearBlank::new(width, 0.040).unwrap(),
+    ];
+    PotentialEnergyStiffness::new(&GearGeometry::table1(), blanks, [Material::steel(); 2]).unwrap()
 }
 
 fn paper_case(c: &mut Criterion) {
@@ -68,5 +97,36 @@ fn paper_case(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rhs, paper_case);
+/// The paper case with the potential-energy stiffness table in place of the rectangle
+/// (46.4 mm face width, so that its cycle mean is Table 1's `K_mean`), against the
+/// rectangular model: the table lookup must cost about what the rectangle costs.
+fn paper_case_pe_table(c: &mut Criterion) {
+    let pe_pair = GearPair::builder()
+        .stiffness(pe_table())
+        .friction(CoulombFriction::none())
+        .build()
+        .unwrap();
+    let rect_pair = paper_pair(CoulombFriction::none());
+    let sim = Simulation::new(0.2).rtol(1e-6).atol(1e-12);
+    for (name, pair) in [("rectangular", &rect_pair), ("pe_table", &pe_pair)] {
+        let r = pair.simulate(&sim).unwrap();
+        println!(
+            "paper case, {name}: {} rhs evaluations, {} steps, {} events",
+            r.stats().rhs_evals,
+            r.stats().steps,
+            r.stats().events
+        );
+    }
+    let mut group = c.benchmark_group("stiffness_from_teeth");
+    group.sample_size(10);
+    group.bench_function("paper_0.2s_rectangular", |b| {
+        b.iter(|| black_box(rect_pair.simulate(black_box(&sim)).unwrap()))
+    });
+    group.bench_function("paper_0.2s_pe_table", |b| {
+        b.iter(|| black_box(pe_pair.simulate(black_box(&sim)).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, rhs, paper_case, paper_case_pe_table);
 criterion_main!(benches);

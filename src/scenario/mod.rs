@@ -6,11 +6,13 @@
 mod keys;
 mod parse;
 mod sections;
+mod teeth;
 
 pub use sections::{
     Bearings, Drive, Friction, GearLoad, Gears, Inertia, IntegratorName, LoadSharingName, Mesh,
     PerDirection, Run, StiffnessModelName,
 };
+pub use teeth::{BlankSection, MaterialSection, ModificationSection, ReliefShapeName};
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -49,7 +51,8 @@ use parse::{schema_error, syntax_error};
 /// damping = 1.8e5               # [N s/m], likewise
 ///
 /// [mesh]
-/// stiffness_model = "time_varying"  # or "constant" (K_mean of k_double and k_single)
+/// stiffness_model = "time_varying"  # or "constant" (K_mean of k_double and k_single),
+///                                   # "potential_energy" or "iso6336" (from [blank])
 /// k_double = 10.3e8             # [N/m]
 /// k_single = 6.2e8              # [N/m]
 /// damping = 67.0                # [N s/m]
@@ -109,6 +112,15 @@ pub struct Scenario {
     pub gear_load: GearLoad,
     /// Run settings.
     pub run: Run,
+    /// Gear material, for a stiffness from the teeth (optional; default steel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<MaterialSection>,
+    /// Gear blanks, for a stiffness from the teeth (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blank: Option<BlankSection>,
+    /// Tip relief, for the potential-energy stiffness (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modification: Option<ModificationSection>,
 }
 
 impl Scenario {
@@ -162,6 +174,9 @@ impl Scenario {
                 integrator: IntegratorName::Dopri5,
                 rk4_step: None,
             },
+            material: None,
+            blank: None,
+            modification: None,
         }
     }
 
@@ -282,6 +297,7 @@ impl Scenario {
             d.theta_p0,
         )
         .map_err(in_scenario)?;
+        let mut excitation = None;
         let stiffness: StiffnessModel = match m.stiffness_model {
             StiffnessModelName::TimeVarying => {
                 RectangularStiffness::new(&geometry, m.k_double, m.k_single)
@@ -292,6 +308,17 @@ impl Scenario {
                 ConstantStiffness::mean_of(&geometry, m.k_double, m.k_single)
                     .map_err(in_scenario)?
                     .into()
+            }
+            StiffnessModelName::PotentialEnergy | StiffnessModelName::Iso6336 => {
+                let (k, te) = teeth::tooth_stiffness(
+                    m.stiffness_model == StiffnessModelName::PotentialEnergy,
+                    &geometry,
+                    self.material.as_ref(),
+                    self.blank.as_ref(),
+                    self.modification.as_ref(),
+                )?;
+                excitation = te;
+                k
             }
         };
         let mut builder = GearPair::builder()
@@ -306,6 +333,9 @@ impl Scenario {
             .shaft_damping(self.gear_load.shaft_damping)
             .drag_torque(self.gear_load.drag_torque)
             .drive(motion);
+        if let Some(te) = excitation {
+            builder = builder.transmission_error(te);
+        }
         builder = match f.load_sharing {
             LoadSharingName::LinearRamp => builder.load_sharing(LinearRampSharing),
             LoadSharingName::Uniform => builder.load_sharing(UniformSharing),
