@@ -7,7 +7,7 @@
 //! spectrum.
 //!
 //! Prints the contact ratios, the zone means and the ISO values; writes SVG plots and CSV
-//! files under `target/geardyn-examples/stiffness_from_geometry/`.
+//! files under `out/stiffness_from_geometry/`.
 //!
 //! Run with `cargo run --release --example stiffness_from_geometry`.
 
@@ -25,7 +25,7 @@ use geardyn::{
 };
 use plot::{Area, PlotResult};
 
-const OUT_DIR: &str = "target/geardyn-examples/stiffness_from_geometry";
+const OUT_DIR: &str = "out/stiffness_from_geometry";
 const WIDTH: u32 = 1000;
 const PANEL_HEIGHT: u32 = 330;
 
