@@ -33,6 +33,7 @@
 //! | friction | [`CoulombFriction`] and [`LoadSharing`]: [`UniformSharing`], [`LinearRampSharing`], [`TabulatedSharing`] |
 //! | [`ode`] | a generic [`ode::OdeSystem`] trait and integrators (RK4, Dormand-Prince 5(4), DOP853), free of gear code |
 //! | [`pair`] | [`GearPair`] and its builder, [`PrescribedMotion`], [`Simulation`], [`Response`], the closed-form rattle threshold |
+//! | [`train`] | [`GearTrain`]: several meshes on shared shafts, built from the pair's mesh models; its response per mesh and its modes |
 //! | [`signal`], [`sweep`] | spectra and windows; parameter grids and sweeps (generic, free of gear code) |
 //! | [`analysis`] | a pair's rattle metrics and Poincaré sections |
 //! | `scenario` | `Scenario`: the TOML case format (feature `serde`) |
@@ -74,6 +75,7 @@ mod stiffness;
 
 pub mod ode;
 pub mod pair;
+pub mod train;
 
 pub mod signal;
 pub mod sweep;
@@ -103,6 +105,7 @@ pub use scenario::Scenario;
 pub use stiffness::{
     ConstantStiffness, MeshStiffness, RectangularStiffness, StiffnessModel, TabulatedStiffness,
 };
+pub use train::{GearTrain, GearTrainBuilder, TrainResponse};
 
 /// The README's code, compiled and run as a doctest.
 #[cfg(doctest)]

@@ -28,16 +28,16 @@ pub const MAX_SAMPLES: f64 = 1e9;
 #[must_use]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
-    t_start: f64,
-    t_end: f64,
-    solver: Solver,
+    pub(crate) t_start: f64,
+    pub(crate) t_end: f64,
+    pub(crate) solver: Solver,
     /// The absolute tolerance of every component, kept to build the per-component
     /// tolerances of [`Simulation::atol_rates`] at run time (they need the dimension).
-    atol: f64,
-    atol_rates: Option<f64>,
-    sample_rate: f64,
-    contact_events: bool,
-    initial_state: Option<Vec<f64>>,
+    pub(crate) atol: f64,
+    pub(crate) atol_rates: Option<f64>,
+    pub(crate) sample_rate: f64,
+    pub(crate) contact_events: bool,
+    pub(crate) initial_state: Option<Vec<f64>>,
 }
 
 impl Simulation {
