@@ -480,6 +480,19 @@ impl GearTrain {
         z * self.rotors[m.rotors[0]].ratio / (2.0 * std::f64::consts::PI)
     }
 
+    /// The mass \[kg\] a tooth impact of mesh `i` stops, for the rattle metrics'
+    /// impact energies ([`RattleMetrics::new`](crate::analysis::RattleMetrics::new)): the
+    /// inertia of the gear's rotor over its base radius squared, `J_g / R_gb^2`, the pair's
+    /// [`impact_mass`](crate::analysis::impact_mass) under a prescribed pinion motion (the
+    /// rest of the train is taken as a motion source).
+    ///
+    /// # Panics
+    /// If `i >= self.mesh_count()`.
+    pub fn mesh_impact_mass(&self, i: usize) -> f64 {
+        let m = &self.meshes[i];
+        self.rotors[m.rotors[1]].inertia / (m.rgb * m.rgb)
+    }
+
     /// The drive.
     pub fn drive(&self) -> &PinionDrive {
         &self.drive

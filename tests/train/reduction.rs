@@ -1,6 +1,7 @@
 //! A train of two gears and one mesh with the pair's parameters is the pair: same state,
 //! same right-hand side, same response to 1e-12 relative (`docs/theory.md` section 11).
 
+use geardyn::analysis::RattleMetrics;
 use geardyn::ode::OdeSystem;
 use geardyn::pair::COLUMN_NAMES;
 use geardyn::{GearPair, PinionDrive, Response, Simulation};
@@ -67,6 +68,13 @@ fn paper_case_is_the_pair() {
     );
     assert_same(&rp, rt.mesh(0));
     assert_eq!(rp.stats(), rt.stats());
+    // The pair's rattle metrics work on the train's mesh and agree.
+    let mp = RattleMetrics::of_pair(&rp, &pair, 0.02).unwrap();
+    let mt = RattleMetrics::new(rt.mesh(0), train.mesh_impact_mass(0), 30.0, 0.02).unwrap();
+    assert_eq!(mp.impacts, mt.impacts);
+    assert_eq!(mp.sequences, mt.sequences);
+    assert!((mp.rattle_index - mt.rattle_index).abs() <= 1e-12 * mp.rattle_index);
+    assert!((mp.impact_energy[0] - mt.impact_energy[0]).abs() <= 1e-12 * mp.impact_energy[0]);
 }
 
 #[test]
