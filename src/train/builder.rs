@@ -173,6 +173,8 @@ impl GearTrainBuilder {
                 }
             })
             .collect();
+        let has_loops =
+            meshes.iter().any(|m| m.tree.is_none()) || twists.iter().any(|t| t.tree.is_none());
         let event_map = event_map(&meshes, &drive);
         let positions =
             edges.len() + 2 * lateral.len() + usize::from(matches!(drive, PinionDrive::Torque(_)));
@@ -190,6 +192,7 @@ impl GearTrainBuilder {
             drive,
             event_map,
             positions,
+            has_loops,
         })
     }
 }

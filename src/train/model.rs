@@ -138,6 +138,9 @@ pub struct GearTrain {
     pub(crate) drive: PinionDrive,
     pub(crate) event_map: Vec<TrainEvent>,
     pub(crate) positions: usize,
+    /// Whether a mesh or a shaft segment closes a loop (then the rotors' deviations from
+    /// the rigid kinematics are computed as well).
+    pub(crate) has_loops: bool,
 }
 
 impl fmt::Debug for GearTrain {
@@ -260,20 +263,26 @@ impl GearTrain {
                     if child_is_gear {
                         s.theta[c] = (q + m.rpb * s.theta[a]) * m.inv_rgb;
                         s.omega[c] = (v + m.rpb * s.omega[a]) * m.inv_rgb;
-                        s.eps[c] = (q + m.rpb * s.eps[a]) * m.inv_rgb;
-                        s.eps_rate[c] = (v + m.rpb * s.eps_rate[a]) * m.inv_rgb;
+                        if self.has_loops {
+                            s.eps[c] = (q + m.rpb * s.eps[a]) * m.inv_rgb;
+                            s.eps_rate[c] = (v + m.rpb * s.eps_rate[a]) * m.inv_rgb;
+                        }
                     } else {
                         s.theta[c] = (m.rgb * s.theta[a] - q) * m.inv_rpb;
                         s.omega[c] = (m.rgb * s.omega[a] - v) * m.inv_rpb;
-                        s.eps[c] = (m.rgb * s.eps[a] - q) * m.inv_rpb;
-                        s.eps_rate[c] = (m.rgb * s.eps_rate[a] - v) * m.inv_rpb;
+                        if self.has_loops {
+                            s.eps[c] = (m.rgb * s.eps[a] - q) * m.inv_rpb;
+                            s.eps_rate[c] = (m.rgb * s.eps_rate[a] - v) * m.inv_rpb;
+                        }
                     }
                 }
                 Edge::Twist { .. } => {
                     s.theta[c] = s.theta[a] + q;
                     s.omega[c] = s.omega[a] + v;
-                    s.eps[c] = s.eps[a] + q;
-                    s.eps_rate[c] = s.eps_rate[a] + v;
+                    if self.has_loops {
+                        s.eps[c] = s.eps[a] + q;
+                        s.eps_rate[c] = s.eps_rate[a] + v;
+                    }
                 }
             }
         }
