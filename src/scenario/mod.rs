@@ -6,11 +6,13 @@
 mod keys;
 mod parse;
 mod sections;
+mod train;
 
 pub use sections::{
     Bearings, Drive, Friction, GearLoad, Gears, Inertia, IntegratorName, LoadSharingName, Mesh,
     PerDirection, Run, StiffnessModelName,
 };
+pub use train::{BodySection, MeshEntry, ShaftSection, TrainScenario};
 
 use std::f64::consts::PI;
 use std::path::Path;

@@ -8,4 +8,6 @@ mod energy;
 mod modes;
 mod phase;
 mod reduction;
+#[cfg(feature = "serde")]
+mod scenario;
 mod symmetry;
