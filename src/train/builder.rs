@@ -137,42 +137,11 @@ impl GearTrainBuilder {
         }
         self.check_loops(&meshes, &twists, &ratio)?;
         self.resolve_phases(&mut meshes, &body_rotor, &sense)?;
-        let mut lateral = Vec::new();
-        let mut body_lateral = vec![None; self.bodies.len()];
-        for (b, body) in self.bodies.iter().enumerate() {
-            if let Some(l) = &body.lateral {
-                body_lateral[b] = Some(lateral.len());
-                lateral.push(LateralBody {
-                    mass: l.mass,
-                    inv_mass: 1.0 / l.mass,
-                    stiffness: l.stiffness,
-                    damping: l.damping,
-                });
-            }
-        }
+        let (lateral, body_lateral) = self.lateral_bodies();
         for m in &mut meshes {
             m.lateral = m.bodies.map(|b| body_lateral[b]);
         }
-        let rotors = (0..nr)
-            .map(|r| {
-                let bodies: Vec<usize> = (0..self.bodies.len())
-                    .filter(|&b| body_rotor[b] == r)
-                    .collect();
-                let sum = |f: &dyn Fn(&Body) -> f64| {
-                    bodies.iter().map(|&b| f(&self.bodies[b])).sum::<f64>()
-                };
-                let inertia = sum(&|b| b.inertia);
-                Rotor {
-                    inertia,
-                    inv_inertia: 1.0 / inertia,
-                    drag_torque: sum(&|b| b.drag_torque),
-                    viscous_drag: sum(&|b| b.viscous_drag),
-                    sense: sense[r],
-                    ratio: ratio[r],
-                    bodies,
-                }
-            })
-            .collect();
+        let rotors = self.rotor_list(&body_rotor, &sense, &ratio);
         let has_loops =
             meshes.iter().any(|m| m.tree.is_none()) || twists.iter().any(|t| t.tree.is_none());
         let event_map = event_map(&meshes, &drive);
@@ -194,6 +163,48 @@ impl GearTrainBuilder {
             positions,
             has_loops,
         })
+    }
+
+    /// The laterally free bodies, and each body's index among them.
+    fn lateral_bodies(&self) -> (Vec<LateralBody>, Vec<Option<usize>>) {
+        let mut lateral = Vec::new();
+        let mut body_lateral = vec![None; self.bodies.len()];
+        for (b, body) in self.bodies.iter().enumerate() {
+            if let Some(l) = &body.lateral {
+                body_lateral[b] = Some(lateral.len());
+                lateral.push(LateralBody {
+                    mass: l.mass,
+                    inv_mass: 1.0 / l.mass,
+                    stiffness: l.stiffness,
+                    damping: l.damping,
+                });
+            }
+        }
+        (lateral, body_lateral)
+    }
+
+    /// The rotors with their summed inertias and loads, senses and kinematic ratios.
+    fn rotor_list(&self, body_rotor: &[usize], sense: &[f64], ratio: &[f64]) -> Vec<Rotor> {
+        (0..sense.len())
+            .map(|r| {
+                let bodies: Vec<usize> = (0..self.bodies.len())
+                    .filter(|&b| body_rotor[b] == r)
+                    .collect();
+                let sum = |f: &dyn Fn(&Body) -> f64| {
+                    bodies.iter().map(|&b| f(&self.bodies[b])).sum::<f64>()
+                };
+                let inertia = sum(&|b| b.inertia);
+                Rotor {
+                    inertia,
+                    inv_inertia: 1.0 / inertia,
+                    drag_torque: sum(&|b| b.drag_torque),
+                    viscous_drag: sum(&|b| b.viscous_drag),
+                    sense: sense[r],
+                    ratio: ratio[r],
+                    bodies,
+                }
+            })
+            .collect()
     }
 }
 

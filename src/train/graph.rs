@@ -190,6 +190,31 @@ impl GearTrainBuilder {
         adj
     }
 
+    /// Across `edge` towards rotor `b`: the sense factor, the speed ratio and the tree edge
+    /// it would be.
+    fn edge_step(
+        &self,
+        edge: GraphEdge,
+        b: usize,
+        mesh_bodies: &[[usize; 2]],
+        body_rotor: &[usize],
+    ) -> (f64, f64, Edge) {
+        match edge {
+            GraphEdge::Mesh(i) => {
+                let geom = &self.meshes[i].geometry;
+                let (rp, rg) = (geom.pinion_base_radius(), geom.gear_base_radius());
+                let child_is_gear = body_rotor[mesh_bodies[i][1]] == b;
+                let r = if child_is_gear { rp / rg } else { rg / rp };
+                let tree_edge = Edge::Mesh {
+                    mesh: i,
+                    child_is_gear,
+                };
+                (-1.0, r, tree_edge)
+            }
+            GraphEdge::Twist(i) => (1.0, 1.0, Edge::Twist { twist: i }),
+        }
+    }
+
     /// Breadth-first from the drive's rotor: the rotation senses, the kinematic ratios and
     /// the tree edges (each owns a relative coordinate).
     #[allow(clippy::type_complexity)]
@@ -212,33 +237,14 @@ impl GearTrainBuilder {
         let mut queue = VecDeque::from([root]);
         while let Some(a) = queue.pop_front() {
             for &(edge, b) in &graph[a] {
-                let (flip, r_ab, tree_edge) = match edge {
-                    GraphEdge::Mesh(i) => {
-                        if used_mesh[i] {
-                            continue;
-                        }
-                        used_mesh[i] = true;
-                        let geom = &self.meshes[i].geometry;
-                        let (rp, rg) = (geom.pinion_base_radius(), geom.gear_base_radius());
-                        let child_is_gear = body_rotor[mesh_bodies[i][1]] == b;
-                        let r = if child_is_gear { rp / rg } else { rg / rp };
-                        (
-                            -1.0,
-                            r,
-                            Edge::Mesh {
-                                mesh: i,
-                                child_is_gear,
-                            },
-                        )
-                    }
-                    GraphEdge::Twist(i) => {
-                        if used_twist[i] {
-                            continue;
-                        }
-                        used_twist[i] = true;
-                        (1.0, 1.0, Edge::Twist { twist: i })
-                    }
+                let used = match edge {
+                    GraphEdge::Mesh(i) => &mut used_mesh[i],
+                    GraphEdge::Twist(i) => &mut used_twist[i],
                 };
+                if std::mem::replace(used, true) {
+                    continue;
+                }
+                let (flip, r_ab, tree_edge) = self.edge_step(edge, b, mesh_bodies, body_rotor);
                 if sense[b] == 0.0 {
                     sense[b] = flip * sense[a];
                     ratio[b] = ratio[a] * r_ab;
