@@ -50,7 +50,7 @@ pub struct MeshEntry {
     /// pressure angle).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub centre_line_angle_deg: Option<f64>,
-    /// Meshing phase at t = 0 [cycles] (default 0).
+    /// Meshing phase at t = 0 \[cycles\] (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phase: Option<f64>,
     /// Compute the phase from this mesh instead (it must share a gear).
