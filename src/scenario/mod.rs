@@ -7,12 +7,14 @@ mod keys;
 mod parse;
 mod sections;
 mod teeth;
+mod train;
 
 pub use sections::{
     Bearings, Drive, Friction, GearLoad, Gears, Inertia, IntegratorName, LoadSharingName, Mesh,
     PerDirection, Run, StiffnessModelName,
 };
 pub use teeth::{BlankSection, MaterialSection, ModificationSection, ReliefShapeName};
+pub use train::{BodySection, MeshEntry, ShaftSection, TrainScenario};
 
 use std::f64::consts::PI;
 use std::path::Path;
