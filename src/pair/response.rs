@@ -111,6 +111,42 @@ impl Cell for ContactState {
     }
 }
 
+/// A column's values as `f64`, if they are.
+trait F64Column {
+    fn as_f64(column: &[Self]) -> Option<&[f64]>
+    where
+        Self: Sized;
+    /// Sets `self` from `value`; `false` if `value` is not one of `Self`'s.
+    fn set_from(&mut self, value: f64) -> bool;
+}
+
+impl F64Column for f64 {
+    fn as_f64(column: &[f64]) -> Option<&[f64]> {
+        Some(column)
+    }
+    fn set_from(&mut self, value: f64) -> bool {
+        *self = value;
+        true
+    }
+}
+
+impl F64Column for ContactState {
+    fn as_f64(_: &[ContactState]) -> Option<&[f64]> {
+        None
+    }
+    fn set_from(&mut self, value: f64) -> bool {
+        let state = match value {
+            0.0 => ContactState::Free,
+            1.0 => ContactState::Drive,
+            -1.0 => ContactState::Coast,
+            2.0 => ContactState::Both,
+            _ => return false,
+        };
+        *self = state;
+        true
+    }
+}
+
 /// Declares the output columns: `name: type, "doc"` each, in CSV order. The first column
 /// is the time.
 macro_rules! columns {
@@ -165,6 +201,25 @@ macro_rules! columns {
         }
 
         impl Sample {
+            /// Sets the column named `name` (one of [`COLUMN_NAMES`]) to `value`, `contact`
+            /// from its CSV code (0, 1, -1 or 2); returns `false`, leaving the sample as it
+            /// was, for an unknown name or contact code. The inverse of
+            /// [`Response::column`], for rebuilding a response from its columns.
+            ///
+            /// ```
+            /// let mut s = geardyn::Sample::default();
+            /// assert!(s.set("dte", 2e-5) && s.dte == 2e-5);
+            /// assert!(s.set("contact", 1.0) && s.contact == geardyn::ContactState::Drive);
+            /// assert!(!s.set("contact", 3.0) && !s.set("no_such_column", 0.0));
+            /// ```
+            pub fn set(&mut self, name: &str, value: f64) -> bool {
+                match name {
+                    stringify!($first) => F64Column::set_from(&mut self.$first, value),
+                    $(stringify!($name) => F64Column::set_from(&mut self.$name, value),)*
+                    _ => false,
+                }
+            }
+
             /// Writes the sample as one CSV record, in the order of [`CSV_HEADER`].
             #[cfg(feature = "csv")]
             fn write_record<W: std::io::Write>(
@@ -183,6 +238,26 @@ macro_rules! columns {
         }
 
         impl Response {
+            /// The column named `name` (one of [`COLUMN_NAMES`]) as `f64` values, or `None`
+            /// for an unknown name and for `contact`, whose values are
+            /// [`ContactState`]s ([`Response::contact`]). For callers that pick columns at
+            /// run time, such as a scripting-language binding.
+            ///
+            /// ```
+            /// let response = geardyn::GearPair::table1().simulate(&geardyn::Simulation::new(1e-3))?;
+            /// assert_eq!(response.column("dte"), Some(response.dte()));
+            /// assert_eq!(response.column("contact"), None);
+            /// assert_eq!(response.column("no_such_column"), None);
+            /// # Ok::<(), geardyn::Error>(())
+            /// ```
+            pub fn column(&self, name: &str) -> Option<&[f64]> {
+                match name {
+                    stringify!($first) => F64Column::as_f64(&self.columns.$first[..]),
+                    $(stringify!($name) => F64Column::as_f64(&self.columns.$name[..]),)*
+                    _ => None,
+                }
+            }
+
             #[doc = concat!("Column `", stringify!($first), "`: ", $fdoc)]
             pub fn $first(&self) -> &[$fty] {
                 &self.columns.$first

@@ -25,7 +25,7 @@ use crate::ode::Method;
 use crate::pair::{GearPair, PrescribedMotion, Simulation};
 use crate::stiffness::{ConstantStiffness, RectangularStiffness, StiffnessModel};
 use keys::{check, in_scenario};
-use parse::{schema_error, syntax_error};
+use parse::{schema_error, schema_error_at, syntax_error};
 
 /// A complete simulation case: the pair, its excitation and the run settings.
 ///
@@ -176,6 +176,38 @@ impl Scenario {
         let de = toml::Deserializer::parse(text).map_err(|e| syntax_error(text, &e))?;
         let scenario: Scenario =
             serde_path_to_error::deserialize(de).map_err(|e| schema_error(text, e))?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Reads and validates a scenario from any serde deserializer that yields the structure
+    /// of the TOML format (sections as maps, arrays as sequences): a `toml::Value`, a JSON
+    /// value, or the objects of a scripting language, as the Python package does with a
+    /// dict.
+    ///
+    /// # Examples
+    /// ```
+    /// use geardyn::Scenario;
+    /// let value = toml::Value::try_from(Scenario::paper()).unwrap();
+    /// assert_eq!(Scenario::from_deserializer(value)?, Scenario::paper());
+    /// # Ok::<(), geardyn::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::Scenario`] naming the key that is missing, unknown, of the wrong type or
+    /// out of range (as [`Scenario::from_toml`], without a line and column).
+    pub fn from_deserializer<'de, D>(deserializer: D) -> Result<Self>
+    where
+        D: serde::Deserializer<'de>,
+        D::Error: std::fmt::Display,
+    {
+        let scenario: Scenario = serde_path_to_error::deserialize(deserializer).map_err(|e| {
+            let path = e.path().to_string();
+            // The message's first line: deserializers of values (such as `toml::Value`)
+            // append the path, which the error gives as its key anyway.
+            let message = e.into_inner().to_string();
+            schema_error_at(&path, message.lines().next().unwrap_or(""), "")
+        })?;
         scenario.validate()?;
         Ok(scenario)
     }

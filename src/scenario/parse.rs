@@ -68,7 +68,20 @@ pub(super) fn syntax_error(text: &str, e: &toml::de::Error) -> Error {
 pub(super) fn schema_error(text: &str, e: serde_path_to_error::Error<toml::de::Error>) -> Error {
     let path = e.path().to_string();
     let inner = e.into_inner();
-    let message = inner.message().trim();
+    schema_error_at(&path, inner.message(), &location(text, inner.span()))
+}
+
+/// An error of the schema at the dotted `path` (`"."` for the top level), with the
+/// deserializer's `message` and the `location` text (empty when there is no text, as for
+/// a scenario deserialized from a value).
+pub(super) fn schema_error_at(path: &str, message: &str, location: &str) -> Error {
+    let message = message.trim();
+    // serde's message for an untagged enum names the Rust type; say what the file needs.
+    let message = if message.contains("untagged enum PerDirection") {
+        "expected one number or a list of four numbers [pinion_x, gear_x, pinion_y, gear_y]"
+    } else {
+        message
+    };
     // `[[gears]]` (an array of tables) where the table `[gears]` belongs: serde reads the
     // struct from a sequence and fails inside it, at `gears[0]`.
     if let Some((section, _)) = path.split_once('[')
@@ -77,12 +90,11 @@ pub(super) fn schema_error(text: &str, e: serde_path_to_error::Error<toml::de::E
         return Error::Scenario {
             key: section.to_string(),
             reason: format!(
-                "expected one table `[{section}]`, found an array of tables `[[{section}]]`{}",
-                location(text, inner.span())
+                "expected one table `[{section}]`, found an array of tables `[[{section}]]`{location}"
             ),
         };
     }
-    let base = if path == "." { String::new() } else { path };
+    let base = if path == "." { "" } else { path };
     // Unknown and missing fields are reported at the table that holds them.
     let field = ["unknown field `", "missing field `"]
         .iter()
@@ -91,14 +103,14 @@ pub(super) fn schema_error(text: &str, e: serde_path_to_error::Error<toml::de::E
     let key = match field {
         Some(f) if base.is_empty() => f.to_string(),
         // serde_path_to_error already ends the path at an unknown field.
-        Some(f) if base == f || base.ends_with(&format!(".{f}")) => base,
+        Some(f) if base == f || base.ends_with(&format!(".{f}")) => base.to_string(),
         Some(f) => format!("{base}.{f}"),
         None if base.is_empty() => "(top level)".to_string(),
-        None => base,
+        None => base.to_string(),
     };
     Error::Scenario {
         key: shorten_key(&key),
-        reason: format!("{}{}", shorten(message), location(text, inner.span())),
+        reason: format!("{}{location}", shorten(message)),
     }
 }
 
