@@ -15,7 +15,16 @@
 //! ```
 //!
 //! Writes `out/rattle_map/rattle_map.svg` (drawn with `plotters`) and
-//! `out/rattle_map/rattle_map.csv` (one row of metrics per grid point).
+//! `out/rattle_map/rattle_map.csv` (one row of metrics per grid point, with its index).
+//!
+//! On a job array, each job runs one shard of the grid and a last step merges them into
+//! the same table (see `docs/cluster.md`):
+//!
+//! ```sh
+//! cargo run --release --example rattle_map -- --shard 0/4   # ... up to 3/4; or from
+//! #   SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when run without arguments
+//! cargo run --release --example rattle_map -- --merge       # -> rattle_map.csv, .svg
+//! ```
 
 #[path = "support/plot.rs"]
 mod plot;
@@ -24,11 +33,11 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use geardyn::analysis::{RattleMetrics, rattle_metrics};
-use geardyn::sweep::{Grid, Parallelism, linspace, sweep_grid};
+use geardyn::sweep::{Grid, Parallelism, Shard, linspace, merge_shards, sweep};
 use geardyn::{CoulombFriction, GearPair, PrescribedMotion, Simulation};
 use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Excitation frequencies [Hz] and amplitudes [rad/s^2] of the grid.
 const F_MIN: f64 = 10.0;
@@ -51,6 +60,36 @@ fn build(f_e: f64, a: f64) -> geardyn::Result<GearPair> {
         .build()
 }
 
+/// What one invocation does.
+enum Mode {
+    /// Every point, then the table and the figure.
+    Whole,
+    /// One shard of a job array: its rows only, to `shards/`.
+    Shard(Shard),
+    /// The shards' rows joined into the table and the figure.
+    Merge,
+}
+
+fn mode() -> Result<Mode, Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let strs: Vec<&str> = args.iter().map(String::as_str).collect();
+    Ok(match strs.as_slice() {
+        [] => match Shard::from_slurm_env()? {
+            Some(shard) => Mode::Shard(shard),
+            None => Mode::Whole,
+        },
+        ["--shard", k_n] => Mode::Shard(k_n.parse()?),
+        ["--merge"] => Mode::Merge,
+        _ => {
+            eprintln!("usage: rattle_map [--shard K/N | --merge]");
+            eprintln!("  --shard K/N  run shard K (0-based) of N and write its rows to {SHARDS}/");
+            eprintln!("               (default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT)");
+            eprintln!("  --merge      join the shards' rows into rattle_map.csv and the figure");
+            std::process::exit(2);
+        }
+    })
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::path::Path::new("out/rattle_map");
     std::fs::create_dir_all(dir)?;
@@ -59,39 +98,119 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let grid = Grid::new()
         .axis("f_e", frequencies.clone())
         .axis("A", amplitudes.clone());
+    let rows = match mode()? {
+        Mode::Shard(shard) if !shard.is_whole() => {
+            let rows = run(&grid, shard)?;
+            let shards = dir.join(SHARDS);
+            std::fs::create_dir_all(&shards)?;
+            let path = shards.join(format!(
+                "rattle_map.{}-of-{}.csv",
+                shard.index(),
+                shard.count()
+            ));
+            write_rows(&path, &rows)?;
+            println!(
+                "wrote {} ({} of {} points)",
+                path.display(),
+                rows.len(),
+                grid.len()
+            );
+            return Ok(());
+        }
+        Mode::Whole | Mode::Shard(_) => run(&grid, Shard::default())?,
+        Mode::Merge => read_shards(&dir.join(SHARDS), grid.len())?,
+    };
+    let csv_path = dir.join("rattle_map.csv");
+    write_rows(&csv_path, &rows)?;
+    println!("wrote {}", csv_path.display());
+    let svg_path = dir.join("rattle_map.svg");
+    draw(&svg_path, &frequencies, &amplitudes, &rows)?;
+    println!("wrote {}", svg_path.display());
+    Ok(())
+}
+
+/// Folder of the shards' rows, under the output folder.
+const SHARDS: &str = "shards";
+
+/// The rows of `shard`'s points, in point order.
+fn run(grid: &Grid, shard: Shard) -> Result<Vec<Row>, Box<dyn std::error::Error>> {
+    let indices: Vec<usize> = shard.indices(grid.len()).collect();
     let parallelism = Parallelism::available();
     eprintln!(
-        "rattle_map: {} points on {} thread(s)",
+        "rattle_map: shard {shard}, {} of {} points on {} thread(s)",
+        indices.len(),
         grid.len(),
         parallelism.threads()
     );
     let started = Instant::now();
-    let bar = ProgressBar::new(grid.len() as u64).with_style(ProgressStyle::with_template(
+    let bar = ProgressBar::new(indices.len() as u64).with_style(ProgressStyle::with_template(
         "  {bar:40} {pos}/{len} points, {elapsed}, about {eta} left",
     )?);
     // Called from the sweep's threads, one call at a time.
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
-    let results = sweep_grid(&grid, parallelism, &progress, |p| {
+    let results = sweep(&indices, parallelism, &progress, |&i| {
+        let p = grid.point(i).expect("shard indices lie in the grid");
         let (f_e, a) = (p[0], p[1]);
         let pair = build(f_e, a)?;
         let window = MIN_WINDOW.max(MIN_WINDOW_PERIODS / f_e);
         let metrics = rattle_metrics(&pair, &Simulation::new(TRANSIENT + window), TRANSIENT)?;
-        Ok::<_, geardyn::Error>((pair.rattle_threshold()?, metrics))
+        Ok::<_, geardyn::Error>(Row::new(i, f_e, a, pair.rattle_threshold()?, &metrics))
     });
     bar.finish_and_clear();
+    println!(
+        "{} points in {:.1} s",
+        indices.len(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(results.into_iter().collect::<geardyn::Result<Vec<Row>>>()?)
+}
 
-    let csv_path = dir.join("rattle_map.csv");
-    let mut csv = csv::Writer::from_path(&csv_path)?;
-    let mut impacts = Vec::with_capacity(grid.len());
-    let mut index = Vec::with_capacity(grid.len());
-    for (p, result) in grid.points().zip(results) {
-        let (a_crit, m) = result?;
-        csv.serialize(Row::new(p[0], p[1], a_crit, &m))?;
-        impacts.push(m.total_impacts_per_cycle());
-        index.push(m.rattle_index);
+fn write_rows(path: &std::path::Path, rows: &[Row]) -> Result<(), Box<dyn std::error::Error>> {
+    let mut csv = csv::Writer::from_path(path)?;
+    for row in rows {
+        csv.serialize(row)?;
     }
     csv.flush()?;
+    Ok(())
+}
 
+/// Every shard file in `dir`, merged into point order (each point exactly once).
+fn read_shards(
+    dir: &std::path::Path,
+    total: usize,
+) -> Result<Vec<Row>, Box<dyn std::error::Error>> {
+    let mut rows = Vec::with_capacity(total);
+    let mut files = 0;
+    for entry in std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))? {
+        let path = entry?.path();
+        if path.extension().is_some_and(|e| e == "csv") {
+            for row in csv::Reader::from_path(&path)?.deserialize::<Row>() {
+                let row = row?;
+                rows.push((row.point, row));
+            }
+            files += 1;
+        }
+    }
+    eprintln!(
+        "rattle_map: merging {} rows from {files} shard file(s) in {}",
+        rows.len(),
+        dir.display()
+    );
+    Ok(merge_shards(rows, total)?)
+}
+
+/// The figure: both metrics as heat maps with the closed-form threshold over them.
+fn draw(
+    svg_path: &std::path::Path,
+    frequencies: &[f64],
+    amplitudes: &[f64],
+    rows: &[Row],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let impacts: Vec<f64> = rows
+        .iter()
+        .map(|r| r.impacts_per_cycle_drive + r.impacts_per_cycle_coast)
+        .collect();
+    let index: Vec<f64> = rows.iter().map(|r| r.rattle_index_rad_s2).collect();
     // The closed-form threshold on a fine frequency grid.
     let fine = linspace(F_MIN, F_MAX, 181)?;
     let threshold = fine
@@ -100,15 +219,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect::<geardyn::Result<Vec<(f64, f64)>>>()?;
     let map = |area: &plot::Area, z: &[f64], label: &str, title: &str| {
         let cells = Cells {
-            x: &frequencies,
-            y: &amplitudes,
+            x: frequencies,
+            y: amplitudes,
             z,
         };
         heatmap_panel(area, title, &cells, label, &threshold)
     };
-    let svg_path = dir.join("rattle_map.svg");
     let title = "Rattle of the Table 1 pair at 1000 rpm, μ = 0";
-    plot::figure(&svg_path, (960, 860), title, 2, |panels| {
+    plot::figure(svg_path, (960, 860), title, 2, |panels| {
         map(
             &panels[0],
             &impacts,
@@ -122,19 +240,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "rattle index: RMS gear angular acceleration",
         )
     })?;
-    println!(
-        "{} points in {:.1} s",
-        grid.len(),
-        started.elapsed().as_secs_f64()
-    );
-    println!("wrote {}", csv_path.display());
-    println!("wrote {}", svg_path.display());
     Ok(())
 }
 
-/// One row of `rattle_map.csv`.
-#[derive(Serialize)]
+/// One row of `rattle_map.csv` (and of the shards' files): the point's index in the
+/// grid, its coordinates and its metrics.
+#[derive(Serialize, Deserialize)]
 struct Row {
+    point: usize,
     f_e_hz: f64,
     a_rad_s2: f64,
     a_crit_rad_s2: f64,
@@ -150,9 +263,10 @@ struct Row {
 }
 
 impl Row {
-    fn new(f_e: f64, a: f64, a_crit: f64, m: &RattleMetrics) -> Row {
+    fn new(point: usize, f_e: f64, a: f64, a_crit: f64, m: &RattleMetrics) -> Row {
         let cycles = f_e * m.duration;
         Row {
+            point,
             f_e_hz: f_e,
             a_rad_s2: a,
             a_crit_rad_s2: a_crit,

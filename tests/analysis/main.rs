@@ -3,6 +3,7 @@
 
 mod inputs;
 mod rattle;
+mod shard;
 mod spectrum;
 mod sweep;
 mod sweep_pair;
