@@ -9,6 +9,9 @@ run three ways, and the wall time per point reported for each:
 - ``dask``: ``geardyn.sweep`` on a ``LocalCluster`` of worker processes, one task per
   point, and with ``--batch`` points per task.
 
+It also times four simulations of the paper case in four Python threads against one
+(the GIL is released while the library integrates).
+
 The overhead per point is (wall time - the rayon sweep's wall time) / points, all on the
 same number of workers. Short runs (``--t-end``) make the overhead visible; figures from a
 shared machine vary with its load.
@@ -72,7 +75,23 @@ def main():
         )
     assert on_dask.equals(table) and batched.equals(table)
 
+    # Four simulations in four Python threads against one: the GIL is released.
+    import threading
+
+    paper = geardyn.Scenario.paper()
+
+    def in_threads(count):
+        threads = [threading.Thread(target=geardyn.simulate, args=(paper,)) for _ in range(count)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+
+    one, _ = best(lambda: in_threads(1))
+    four, _ = best(lambda: in_threads(4))
+
     n = args.points
+    print(f"paper case (0.2 s): 1 thread {one:.3f} s, 4 threads {four:.3f} s = {four / one:.2f}x one run")
     print(f"{n} points of {args.t_end} s simulated time, {args.workers} workers, best of {args.repeat}")
     print(f"{'sweep':<28}{'wall [s]':>10}{'per point [ms]':>16}{'overhead/point [ms]':>22}")
     for name, wall in [
