@@ -147,3 +147,14 @@ def test_four_threads_run_concurrently_with_identical_results():
     idle = os.cpu_count() - os.getloadavg()[0]
     if os.cpu_count() >= 2 and idle >= 1.5:
         assert four < 3.5 * one, f"4 threads {four:.3f} s, 1 thread {one:.3f} s"
+
+
+def test_data_frames_when_the_libraries_are_installed(short):
+    r = geardyn.simulate(short)
+    table = geardyn.sweep([short], metrics=["rattle_index"], threads=1, progress=False)
+    pd = pytest.importorskip("pandas")
+    frame = r.to_pandas()
+    assert list(frame.columns) == geardyn.COLUMN_NAMES[1:] and frame.index.name == "t"
+    assert np.array_equal(frame["dte"].to_numpy(), r.dte)
+    assert list(r.impacts_to_pandas()["flank"].unique()) <= ["drive", "coast"]
+    assert isinstance(table.to_pandas(), pd.DataFrame)

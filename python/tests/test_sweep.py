@@ -67,3 +67,10 @@ def test_local_cluster_gives_the_serial_table(serial, base):
     assert batched.equals(serial)
     local = geardyn.sweep(GRID, dte_peak, base=base, threads=2, progress=False)
     assert custom.equals(local) and custom.columns[-2:] == ["dte_max", "n"]
+
+
+def test_grid_helper_and_mapping_agree(base, serial):
+    points = geardyn.grid(drive__excitation_hz=GRID["drive.excitation_hz"],
+                          drive__accel_amplitude=GRID["drive.accel_amplitude"])
+    assert len(points) == 6 and points[1] == {"drive.excitation_hz": 30.0, "drive.accel_amplitude": 400.0}
+    assert geardyn.sweep(points, base=base, threads=2, progress=False).equals(serial)

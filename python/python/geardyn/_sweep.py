@@ -74,13 +74,12 @@ class Table(dict):
         )
 
 
-def grid(base: Optional[Scenario] = None, **axes: Sequence[Any]) -> List[Dict[str, Any]]:
+def grid(**axes: Sequence[Any]) -> List[Dict[str, Any]]:
     """The points of a cartesian grid as change sets for :meth:`Scenario.replace`, in
     row-major order (the last axis fastest, as the library's ``Grid``). Axis names are
     dotted keys with ``__`` for the dot: ``grid(drive__excitation_hz=[30, 60],
-    drive__accel_amplitude=[0, 500, 1000])``. ``base`` is unused here and accepted so a
-    call reads like :func:`sweep`'s."""
-    del base
+    drive__accel_amplitude=[0, 500, 1000])`` gives six dicts; :func:`sweep` takes the
+    list (and adds the axes as columns)."""
     names = [k.replace("__", ".") for k in axes]
     return [dict(zip(names, values)) for values in itertools.product(*axes.values())]
 
