@@ -8,7 +8,7 @@ with the backlash band.
 
     python python/examples/quickstart.py
 
-Writes target/geardyn-examples/quickstart-py/dte.png (with matplotlib).
+Writes out/quickstart-py/dte.png (with matplotlib).
 """
 
 import pathlib
@@ -35,7 +35,7 @@ try:
 except ImportError:
     print("matplotlib is not installed: no plot (pip install matplotlib)")
 else:
-    out = pathlib.Path("target/geardyn-examples/quickstart-py")
+    out = pathlib.Path("out/quickstart-py")
     out.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(9, 4))
     ax.plot(response.t, response.dte * 1e6, lw=0.8, label="DTE $\\delta_d$")

@@ -10,7 +10,7 @@ line the drive flank stays loaded and nothing hits.
     python python/examples/rattle_map_dask.py            # needs dask[distributed]
     python python/examples/rattle_map_dask.py --scheduler tcp://host:8786   # a real cluster
 
-Writes target/geardyn-examples/rattle_map_dask/rattle_map.csv, and rattle_map.png when
+Writes out/rattle_map_dask/rattle_map.csv, and rattle_map.png when
 matplotlib is installed.
 """
 
@@ -53,7 +53,7 @@ def main():
         cluster.close()
     print(f"{len(table)} points in {elapsed:.1f} s")
 
-    out = pathlib.Path("target/geardyn-examples/rattle_map_dask")
+    out = pathlib.Path("out/rattle_map_dask")
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "rattle_map.csv", "w", newline="") as f:
         writer = csv.writer(f)
