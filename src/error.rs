@@ -181,14 +181,43 @@ pub enum Error {
 }
 
 impl Error {
-    /// Shorthand for [`Error::InvalidParameter`].
+    /// Shorthand for [`Error::InvalidParameter`]; numbers written out in long plain
+    /// digits in `reason` (as `{}` prints 1e308) are rewritten compactly.
     pub fn invalid(name: &'static str, value: impl Into<Value>, reason: impl Into<String>) -> Self {
         Error::InvalidParameter {
             name,
             value: value.into(),
-            reason: reason.into(),
+            reason: compact_numbers(reason.into()),
         }
     }
+}
+
+/// Rewrites each number of more than 24 characters in `text` (a float printed with `{}`:
+/// `1e308` as 309 digits, `1e-300` as 302) in the compact form of [`Value`].
+pub(crate) fn compact_numbers(text: String) -> String {
+    let is_num = |c: char| c.is_ascii_digit() || c == '.';
+    if !text
+        .as_bytes()
+        .windows(25)
+        .any(|w| w.iter().all(|b| b.is_ascii_digit() || *b == b'.'))
+    {
+        return text;
+    }
+    let mut out = String::with_capacity(text.len().min(512));
+    let mut rest = text.as_str();
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        out.push_str(&rest[..start]);
+        let tail = &rest[start..];
+        let end = tail.find(|c: char| !is_num(c)).unwrap_or(tail.len());
+        let token = &tail[..end];
+        match token.parse::<f64>() {
+            Ok(x) if token.len() > 24 => out.push_str(&Value::from(x).to_string()),
+            _ => out.push_str(token),
+        }
+        rest = &tail[end..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Failures of the time integration, each with the time at which it happened \[s\].
@@ -196,7 +225,7 @@ impl Error {
 #[non_exhaustive]
 pub enum IntegrationError {
     /// The step size fell below what the floating-point resolution of `t` allows.
-    #[error("step size {h} too small at t = {t}: the tolerance cannot be met")]
+    #[error("step size {} too small at t = {}: the tolerance cannot be met", Value::from(*h), Value::from(*t))]
     StepSizeTooSmall {
         /// Time of the failure.
         t: f64,
@@ -204,13 +233,22 @@ pub enum IntegrationError {
         h: f64,
     },
     /// The state or its derivative became NaN or infinite.
-    #[error("non-finite state at t = {t}")]
+    #[error("non-finite state at t = {}", Value::from(*t))]
     NonFiniteState {
         /// Time of the failure.
         t: f64,
     },
+    /// A sampled output (a force, a stiffness, an acceleration) is NaN or infinite although
+    /// the state is finite.
+    #[error("non-finite output `{column}` at t = {}", Value::from(*t))]
+    NonFiniteOutput {
+        /// Name of the output column.
+        column: &'static str,
+        /// Time of the sample.
+        t: f64,
+    },
     /// An event function returned NaN, so whether it crossed zero cannot be decided.
-    #[error("event function {index} is NaN at t = {t}")]
+    #[error("event function {index} is NaN at t = {}", Value::from(*t))]
     NonFiniteEvent {
         /// Index of the event function.
         index: usize,
@@ -218,7 +256,7 @@ pub enum IntegrationError {
         t: f64,
     },
     /// The step budget was used up before the end of the time span.
-    #[error("more than {max_steps} steps needed, stopped at t = {t}")]
+    #[error("more than {max_steps} steps needed, stopped at t = {}", Value::from(*t))]
     TooManySteps {
         /// Time reached.
         t: f64,
@@ -253,6 +291,12 @@ mod tests {
         let shown = Value::from(long.as_str()).to_string();
         assert!(shown.len() < 100, "{shown}");
         assert!(shown.ends_with("(100000 bytes)"), "{shown}");
+    }
+
+    #[test]
+    fn long_numbers_in_reasons_are_compacted() {
+        let e = Error::invalid("x", 1.0, format!("{} and {} and 12.5", 1e308, 1e-300));
+        assert_eq!(e.to_string(), "invalid `x` = 1: 1e308 and 1e-300 and 12.5");
     }
 
     #[test]

@@ -97,6 +97,7 @@ pub use nalgebra;
 pub use pair::{
     ContactState, Coordinates, Energy, GearPair, GearPairBuilder, Impact, MeshForce, PinionDrive,
     PrescribedMotion, Response, ResponseObserver, RunSummary, Sample, Simulation, TorqueFn,
+    Warning,
 };
 #[cfg(feature = "serde")]
 pub use scenario::Scenario;

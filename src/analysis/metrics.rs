@@ -338,6 +338,7 @@ impl RattleAccumulator {
     ///   `sample.bearing_force_pinion` or `sample.bearing_force_gear` for a sample value in
     ///   the window; the reason gives the sample's or impact's index in the stream;
     /// - `t_from` if no sample at or after it arrived;
+    /// - `excitation_frequency` if it is so low that the impacts per cycle overflow;
     /// - `impact.velocity` (with the largest impact velocity), `sample.t` (with the last
     ///   time), or the sample value's name (with its RMS) if finite inputs are so large that
     ///   a metric overflows (an impact energy, the window's length, an RMS).
@@ -367,6 +368,13 @@ impl RattleAccumulator {
                 0.0
             }
         };
+        if !(per_cycle(0).is_finite() && per_cycle(1).is_finite()) {
+            return Err(Error::invalid(
+                "excitation_frequency",
+                self.excitation_frequency,
+                format!("too low: {cycles:e} cycles in the window, impacts per cycle overflow"),
+            ));
+        }
         let mean_velocity = |f: usize| {
             if self.impacts[f] == 0 {
                 0.0

@@ -1,7 +1,7 @@
 //! The involute spur gear pair.
 
 use super::flank::{ContactPairs, ContactZone, Flank};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Value};
 use crate::numerics::cycle_phase_inv;
 use std::f64::consts::PI;
 
@@ -62,6 +62,8 @@ const MIN_TEETH: u32 = 5;
 /// teeth a simulation of milliseconds needs millions of stops (and the largest gears built
 /// have a few thousand teeth).
 const MAX_TEETH: u32 = 10_000;
+/// Smallest and largest module accepted [m]: 1 um to 10 m, beyond any gear made.
+const MODULE_RANGE: (f64, f64) = (1e-6, 10.0);
 
 impl GearGeometry {
     /// Builds the geometry from module `m` \[m\], the teeth of pinion `z_p` and gear `z_g`, the
@@ -70,7 +72,7 @@ impl GearGeometry {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] when `module` or `addendum_coefficient` is not positive
-    /// and finite, either gear has fewer than 5 or more than 10 000 teeth (the mesh angle
+    /// and finite, `module` is outside 1 um to 10 m (beyond any gear made), either gear has fewer than 5 or more than 10 000 teeth (the mesh angle
     /// `2 pi / z_p` sets the integrator's stop times, see [`GearGeometry::mesh_angle`]), or
     /// `pressure_angle` is not in
     /// `(0, 45)` degrees; [`Error::InvalidGeometry`] when a tip circle does not reach the
@@ -99,6 +101,16 @@ impl GearGeometry {
                 "module",
                 module,
                 "expected a positive, finite module [m]",
+            ));
+        }
+        if !(MODULE_RANGE.0..=MODULE_RANGE.1).contains(&module) {
+            return Err(Error::invalid(
+                "module",
+                module,
+                format!(
+                    "expected {:e} to {} m: beyond any gear (watch gears have 0.05 mm)",
+                    MODULE_RANGE.0, MODULE_RANGE.1
+                ),
             ));
         }
         if !(MIN_TEETH..=MAX_TEETH).contains(&pinion_teeth) {
@@ -144,16 +156,21 @@ impl GearGeometry {
         if !(sa > 0.0) {
             return Err(Error::InvalidGeometry {
                 reason: format!(
-                    "the gear tip circle (radius {rga} m) reaches past the pinion's tangency \
-                     point: start of contact s_a = {sa} m, expected > 0 (interference)"
+                    "the gear tip circle (radius {} m) reaches past the pinion's tangency \
+                     point: start of contact s_a = {} m, expected > 0 (interference)",
+                    Value::from(rga),
+                    Value::from(sa)
                 ),
             });
         }
         if !(sd < lt) {
             return Err(Error::InvalidGeometry {
                 reason: format!(
-                    "the pinion tip circle (radius {rpa} m) reaches past the gear's tangency \
-                     point: end of contact s_d = {sd} m, expected < L_T = {lt} m (interference)"
+                    "the pinion tip circle (radius {} m) reaches past the gear's tangency \
+                     point: end of contact s_d = {} m, expected < L_T = {} m (interference)",
+                    Value::from(rpa),
+                    Value::from(sd),
+                    Value::from(lt)
                 ),
             });
         }
@@ -161,8 +178,12 @@ impl GearGeometry {
         if !(sigma > 1.0 && sigma < 2.0) {
             return Err(Error::InvalidGeometry {
                 reason: format!(
-                    "contact ratio {sigma} (from s_a = {sa} m to s_d = {sd} m over a base pitch \
-                     of {base_pitch} m): expected a value in (1, 2)"
+                    "contact ratio {} (from s_a = {} m to s_d = {} m over a base pitch \
+                     of {} m): expected a value in (1, 2)",
+                    Value::from(sigma),
+                    Value::from(sa),
+                    Value::from(sd),
+                    Value::from(base_pitch)
                 ),
             });
         }

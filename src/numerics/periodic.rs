@@ -79,7 +79,10 @@ impl PeriodicTable {
         }
         for (i, &a) in angles.iter().enumerate() {
             if !a.is_finite() {
-                return Err(bad(format!("angle [{i}] = {a} is not finite")));
+                return Err(bad(format!(
+                    "angle [{i}] = {} is not finite",
+                    crate::error::Value::from(a)
+                )));
             }
             if i > 0 && !(a > angles[i - 1]) {
                 return Err(bad(format!(
@@ -91,7 +94,10 @@ impl PeriodicTable {
         }
         for (i, &v) in values.iter().enumerate() {
             if let Some(reason) = check(v) {
-                return Err(bad(format!("value [{i}] = {v}: {reason}")));
+                return Err(bad(format!(
+                    "value [{i}] = {}: {reason}",
+                    crate::error::Value::from(v)
+                )));
             }
         }
         let n = angles.len();

@@ -223,6 +223,22 @@ impl<T: Float> Solver<T> {
         self.method
     }
 
+    /// The relative tolerance (set with [`rtol`](Solver::rtol)).
+    pub fn get_rtol(&self) -> T {
+        self.rtol
+    }
+
+    /// The absolute tolerance of every component (set with [`atol`](Solver::atol); a
+    /// per-component tolerance overrides it).
+    pub fn get_atol(&self) -> T {
+        self.atol
+    }
+
+    /// The step budget (set with [`max_steps`](Solver::max_steps)).
+    pub fn get_max_steps(&self) -> usize {
+        self.max_steps
+    }
+
     /// The same settings with another method.
     pub fn with_method(mut self, method: Method<T>) -> Self {
         self.method = method;
@@ -311,11 +327,11 @@ impl<T: Float> Solver<T> {
     fn validate_atol(&self, n: usize) -> Result<Atol<T>, IntegrationError> {
         match &self.atol_vec {
             None => {
-                if !(self.atol > T::zero() && self.atol.is_finite()) {
+                if !(self.atol.is_normal() && self.atol > T::zero()) {
                     return Err(invalid(
                         "atol",
                         f64_of(self.atol),
-                        "must be positive and finite",
+                        "must be positive, finite and normal (not subnormal)",
                     ));
                 }
                 Ok(Atol::Scalar(self.atol))

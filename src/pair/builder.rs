@@ -4,7 +4,7 @@ use super::drive::{PinionDrive, PrescribedMotion};
 use super::layout::PairEvent;
 use super::model::GearPair;
 use crate::contact::{ContactLaw, ContactModel, DionContact};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Value};
 use crate::friction::{CoulombFriction, LinearRampSharing, SharingModel};
 use crate::geometry::{Flank, GearGeometry};
 use crate::stiffness::{MeshStiffness, RectangularStiffness, StiffnessModel};
@@ -193,15 +193,38 @@ impl GearPairBuilder {
     ///   `C_s |Omega| + |T_s| R_gb / R_pb` of the rattle threshold are finite
     ///   ([`GearPair::rattle_threshold`] itself reports an error, never an infinite value).
     ///
-    /// The constructors bound the rest: mesh stiffness at most `1e15 N/m`, friction
-    /// coefficient at most [`CoulombFriction::MAX_COEFFICIENT`], Dion's law constant
+    /// - the drag torque is non-negative (a negative drag would drive the gear), the full
+    ///   backlash is at most the module (else the teeth would not mesh), and a prescribed
+    ///   initial pinion angle is at most `2^32` mesh periods (beyond, `f64` resolves the mesh
+    ///   period to worse than one part in a million);
+    /// - `C_s (peak gear speed) / J_g`, the gear's acceleration from the shaft damping, is
+    ///   finite.
+    ///
+    /// A derived quantity that overflows is blamed on the factor further (by ratio) from its
+    /// default, so `masses(1e-305, 2.88)` names `pinion_mass`, not the bearing stiffness.
+    ///
+    /// # Limits and warnings
+    ///
+    /// The policy, per parameter in `docs/limits.md`: a value outside any meaning, or one
+    /// the arithmetic cannot carry, is an error here (or when a run starts, for what depends
+    /// on the run: the step and memory budgets of [`GearPair::simulate`]); a value that
+    /// computes but is far from any real gear pair builds, and [`GearPair::warnings`] reads
+    /// it out (an inertia far from that of a solid disc of the gear's mass and pitch
+    /// diameter, a face width implied by the mass below 1 or above 500 modules, a bearing
+    /// stiffness outside 1e4 to 1e12 N/m, a pitch-line speed above 200 m/s, an excitation
+    /// outside 0.01 Hz to 100 kHz).
+    ///
+    /// The constructors bound the rest: module 1 um to 10 m (see [`GearGeometry::new`]),
+    /// mesh stiffness at most `1e15 N/m`, friction coefficient at most
+    /// [`CoulombFriction::MAX_COEFFICIENT`], Dion's law constant
     /// `(2 eta)^(1 - Delta)` at most `1e100` (see [`DionContact::new`]), at most 10 000 teeth
     /// (see [`GearGeometry::new`]).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming the first invalid field: non-positive or
     /// non-finite inertias, masses or bearing stiffnesses; negative or non-finite damping;
-    /// a non-finite drag torque; a field whose derived quantity above is not finite or not
+    /// a negative or non-finite drag torque; `half_backlash` above half the module;
+    /// `initial_angle` beyond `2^32` mesh periods; a field whose derived quantity above is not finite or not
     /// normal (named `pinion_inertia`, `gear_inertia`, `pinion_mass`, `gear_mass`,
     /// `bearing_stiffness.*`, `bearing_damping.*`, `shaft_damping`, `drag_torque`, or
     /// `drive` when the prescribed speed alone overflows); every error of the stiffness
@@ -232,11 +255,11 @@ impl GearPairBuilder {
             non_negative(C_NAMES[j], self.bearing_damping[j])?;
         }
         non_negative("shaft_damping", self.shaft_damping)?;
-        if !self.drag_torque.is_finite() {
+        if !(self.drag_torque >= 0.0 && self.drag_torque.is_finite()) {
             return Err(Error::invalid(
                 "drag_torque",
                 self.drag_torque,
-                "must be finite",
+                "must be finite and non-negative (a negative drag would drive the gear)",
             ));
         }
         self.check_derived(
@@ -309,6 +332,17 @@ impl GearPairBuilder {
             j
         });
         let has_friction = self.friction.coefficient() > 0.0;
+        let eta = self.contact.half_backlash();
+        if !(2.0 * eta <= geometry.module()) {
+            return Err(Error::invalid(
+                "half_backlash",
+                eta,
+                format!(
+                    "the full backlash exceeds the module {} m: the teeth would not mesh",
+                    Value::from(geometry.module())
+                ),
+            ));
+        }
         let boundaries = self.contact.zone_boundaries().to_vec();
         let ordered = boundaries.windows(2).all(|w| w[0] < w[1]);
         if boundaries.first() != Some(&0.0) || !ordered || boundaries.iter().any(|b| !b.is_finite())
@@ -364,28 +398,6 @@ impl GearPairBuilder {
     /// bearings, gear load and prescribed drive (see [`GearPairBuilder::build`]), with the
     /// pair's base radii `rpb`, `rgb` \[m\]. Run after each field was checked on its own.
     fn check_derived(&self, rpb: f64, rgb: f64) -> Result<()> {
-        let normal = |name: &'static str, value: f64, derived: f64, what: &str| -> Result<()> {
-            if derived.is_normal() {
-                Ok(())
-            } else {
-                Err(Error::invalid(
-                    name,
-                    value,
-                    format!("{what} = {derived}: expected a finite, normal (not subnormal) value"),
-                ))
-            }
-        };
-        let finite = |name: &'static str, value: f64, derived: f64, what: &str| -> Result<()> {
-            if derived.is_finite() {
-                Ok(())
-            } else {
-                Err(Error::invalid(
-                    name,
-                    value,
-                    format!("{what} = {derived}: expected a finite value"),
-                ))
-            }
-        };
         let [jp, jg] = self.inertia;
         let [mp, mg] = self.mass;
         normal("pinion_inertia", jp, 1.0 / jp, "1 / J_p")?;
@@ -396,11 +408,27 @@ impl GearPairBuilder {
         // impact mass J_g / R_gb^2 finite and positive.
         normal("pinion_inertia", jp, rpb * rpb / jp, "R_pb^2 / J_p")?;
         normal("gear_inertia", jg, rgb * rgb / jg, "R_gb^2 / J_g")?;
+        // A ratio that overflows is blamed on whichever factor is further (by ratio) from
+        // its default.
+        let off = |v: f64, default: f64| (v.abs() / default).ln().abs();
+        let mass_names = ["pinion_mass", "gear_mass"];
+        let mass_defaults = [0.96, 2.88];
         for j in 0..4 {
             let m = self.mass[j % 2];
+            let mass_off = off(m, mass_defaults[j % 2]);
             let (k, c) = (self.bearing_stiffness[j], self.bearing_damping[j]);
-            finite(K_NAMES[j], k, k / m, "bearing stiffness / mass")?;
-            finite(C_NAMES[j], c, c / m, "bearing damping / mass")?;
+            let (kn, kv) = if off(k, 6.56e7) >= mass_off {
+                (K_NAMES[j], k)
+            } else {
+                (mass_names[j % 2], m)
+            };
+            finite(kn, kv, k / m, "bearing stiffness / mass")?;
+            let (cn, cv) = if off(c, 1.8e5) >= mass_off {
+                (C_NAMES[j], c)
+            } else {
+                (mass_names[j % 2], m)
+            };
+            finite(cn, cv, c / m, "bearing damping / mass")?;
         }
         let (ts, cs) = (self.drag_torque, self.shaft_damping);
         let ratio = rgb / rpb;
@@ -408,29 +436,87 @@ impl GearPairBuilder {
         finite("drag_torque", ts, ts * ratio, "T_s R_gb / R_pb")?;
         finite("shaft_damping", cs, cs / jg, "C_s / J_g")?;
         if let PinionDrive::Prescribed(m) = &self.drive {
-            let w = 2.0 * std::f64::consts::PI * m.excitation_frequency();
-            let a = m.accel_amplitude();
-            let peak = m.mean_speed().abs() + a / w;
-            let peak_gear = peak / ratio;
-            if !(peak * peak).is_finite() {
-                return Err(Error::invalid(
-                    "drive",
-                    m.mean_speed(),
-                    format!("the peak pinion speed {peak} rad/s squared overflows"),
-                ));
-            }
-            finite("pinion_inertia", jp, jp * peak * peak, "J_p (peak speed)^2")?;
-            finite("pinion_inertia", jp, jp * a, "the pinion torque J_p A")?;
-            finite(
-                "gear_inertia",
-                jg,
-                jg * peak_gear * peak_gear,
-                "J_g (peak speed)^2",
-            )?;
-            finite("shaft_damping", cs, cs * peak, "C_s (peak speed)")?;
-            let load = cs * m.mean_speed().abs() + ts.abs() * ratio;
-            finite("drag_torque", ts, load, "C_s |Omega| + |T_s| R_gb / R_pb")?;
+            self.check_drive(m, ratio)?;
         }
         Ok(())
+    }
+
+    /// The checks of [`check_derived`](Self::check_derived) under a prescribed motion `m`,
+    /// with the gear ratio `ratio = R_gb / R_pb`.
+    fn check_drive(&self, m: &PrescribedMotion, ratio: f64) -> Result<()> {
+        let [jp, jg] = self.inertia;
+        let (ts, cs) = (self.drag_torque, self.shaft_damping);
+        let w = 2.0 * std::f64::consts::PI * m.excitation_frequency();
+        let a = m.accel_amplitude();
+        let peak = m.mean_speed().abs() + a / w;
+        let peak_gear = peak / ratio;
+        if !(peak * peak).is_finite() {
+            return Err(Error::invalid(
+                "drive",
+                m.mean_speed(),
+                format!(
+                    "the peak pinion speed {} rad/s squared overflows",
+                    Value::from(peak)
+                ),
+            ));
+        }
+        finite("pinion_inertia", jp, jp * peak * peak, "J_p (peak speed)^2")?;
+        finite("pinion_inertia", jp, jp * a, "the pinion torque J_p A")?;
+        finite(
+            "gear_inertia",
+            jg,
+            jg * peak_gear * peak_gear,
+            "J_g (peak speed)^2",
+        )?;
+        finite("shaft_damping", cs, cs * peak, "C_s (peak speed)")?;
+        // The gear's acceleration from the shaft damping, as the right-hand side
+        // computes it.
+        finite(
+            "gear_inertia",
+            jg,
+            cs * peak_gear / jg,
+            "C_s (peak gear speed) / J_g",
+        )?;
+        let theta0 = m.initial_angle();
+        let limit = crate::pair::budget::ANGLE_PERIODS * self.geometry.mesh_angle();
+        if !(theta0.abs() <= limit) {
+            return Err(Error::invalid(
+                "initial_angle",
+                theta0,
+                format!("beyond 2^32 mesh periods ({limit:.3e} rad) f64 cannot resolve the mesh"),
+            ));
+        }
+        let load = cs * m.mean_speed().abs() + ts.abs() * ratio;
+        finite("drag_torque", ts, load, "C_s |Omega| + |T_s| R_gb / R_pb")?;
+        Ok(())
+    }
+}
+
+/// `Ok` if `derived` (computed from the parameter `name` = `value`) is finite.
+fn finite(name: &'static str, value: f64, derived: f64, what: &str) -> Result<()> {
+    if derived.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            name,
+            value,
+            format!("{what} = {}: expected a finite value", Value::from(derived)),
+        ))
+    }
+}
+
+/// `Ok` if `derived` (computed from the parameter `name` = `value`) is a normal number.
+fn normal(name: &'static str, value: f64, derived: f64, what: &str) -> Result<()> {
+    if derived.is_normal() {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            name,
+            value,
+            format!(
+                "{what} = {}: expected a finite, normal (not subnormal) value",
+                Value::from(derived)
+            ),
+        ))
     }
 }

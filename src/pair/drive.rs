@@ -29,7 +29,8 @@ impl PrescribedMotion {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] if a value is not finite, if `A` is negative, if `f_e`
-    /// is not positive, or if `f_e` is so low that the angle ripple `A / w^2` overflows.
+    /// is not positive, if `2 pi f_e` overflows (`f_e` above about 2.9e307 Hz), or if `f_e`
+    /// is so low that the angle ripple `A / w^2` overflows.
     ///
     /// # Examples
     /// ```
@@ -69,6 +70,13 @@ impl PrescribedMotion {
             ));
         }
         let omega = 2.0 * PI * excitation_frequency;
+        if !omega.is_finite() {
+            return Err(Error::invalid(
+                "excitation_frequency",
+                excitation_frequency,
+                "too high: the angular frequency 2 pi f_e overflows",
+            ));
+        }
         if !(accel_amplitude / (omega * omega)).is_finite() {
             // The angle's ripple A / w^2 must be a number.
             return Err(Error::invalid(

@@ -6,6 +6,7 @@
 //! ([`coord`]) and of the integrated state ([`state`]), the output's CSV layout and the
 //! closed-form rattle threshold.
 
+mod budget;
 mod builder;
 mod drive;
 mod layout;
@@ -16,6 +17,7 @@ mod response;
 mod simulate;
 mod system;
 mod threshold;
+mod warnings;
 
 pub use builder::GearPairBuilder;
 pub use drive::{PinionDrive, PrescribedMotion, TorqueFn};
@@ -25,3 +27,4 @@ pub use modes::{Linearization, LinearizedPair, Mode, Modes};
 pub use response::{COLUMN_NAMES, CSV_HEADER, ContactState, Impact, Response, Sample};
 pub use simulate::{MAX_SAMPLES, ResponseObserver, RunSummary, Simulation};
 pub use threshold::rattle_threshold;
+pub use warnings::Warning;

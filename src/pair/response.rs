@@ -111,6 +111,25 @@ impl Cell for ContactState {
     }
 }
 
+/// A column value that can be checked for finiteness (an enum column always is).
+trait Finite: Copy {
+    fn finite(self) -> bool;
+}
+
+impl Finite for f64 {
+    #[inline]
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl Finite for ContactState {
+    #[inline]
+    fn finite(self) -> bool {
+        true
+    }
+}
+
 /// Declares the output columns: `name: type, "doc"` each, in CSV order. The first column
 /// is the time.
 macro_rules! columns {
@@ -147,6 +166,12 @@ macro_rules! columns {
                 }
             }
 
+            fn try_reserve(&mut self, n: usize) -> Result<(), std::collections::TryReserveError> {
+                self.$first.try_reserve_exact(n)?;
+                $(self.$name.try_reserve_exact(n)?;)*
+                Ok(())
+            }
+
             fn push(&mut self, s: &Sample) {
                 self.$first.push(s.$first);
                 $(self.$name.push(s.$name);)*
@@ -165,6 +190,32 @@ macro_rules! columns {
         }
 
         impl Sample {
+            /// The name of the first column (in CSV order) holding NaN or an infinity,
+            /// `None` if every value is finite.
+            ///
+            /// # Examples
+            /// ```
+            /// let mut s = geardyn::Sample::default();
+            /// assert_eq!(s.first_non_finite(), None);
+            /// s.force_drive = f64::INFINITY;
+            /// assert_eq!(s.first_non_finite(), Some("force_drive"));
+            /// ```
+            #[inline]
+            pub fn first_non_finite(&self) -> Option<&'static str> {
+                if !Finite::finite(self.$first) {
+                    return Some(stringify!($first));
+                }
+                $(
+                    if !Finite::finite(self.$name) {
+                        return Some(stringify!($name));
+                    }
+                )*
+                None
+            }
+
+            /// The number of bytes one sample takes in a [`Response`]'s columns.
+            pub const BYTES: usize = std::mem::size_of::<$fty>() $(+ std::mem::size_of::<$ty>())*;
+
             /// Writes the sample as one CSV record, in the order of [`CSV_HEADER`].
             #[cfg(feature = "csv")]
             fn write_record<W: std::io::Write>(
@@ -250,6 +301,18 @@ impl Response {
             sample_rate,
             ..Response::default()
         }
+    }
+
+    /// An empty response with room for `samples` samples, or `None` if the allocation
+    /// fails (never an abort).
+    pub(crate) fn try_with_capacity(sample_rate: f64, samples: usize) -> Option<Self> {
+        let mut columns = Columns::default();
+        columns.try_reserve(samples).ok()?;
+        Some(Response {
+            columns,
+            sample_rate,
+            ..Response::default()
+        })
     }
 
     /// Appends one sample.

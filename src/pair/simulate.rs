@@ -1,13 +1,14 @@
 //! Running a pair: the simulation settings, the sampling observer and the entry points.
 
 use crate::contact::ContactLaw;
-use crate::error::{Error, Result};
+use crate::error::{Error, IntegrationError, Result};
 use crate::geometry::Flank;
 use crate::ode::{Direction, Event, EventAction, Method, Observer, OdeSystem, Solver, Stats, Step};
 use crate::pair::{ContactState, GearPair, Impact, PinionDrive, Response, Sample};
 
-/// Most output samples one run may produce (`(t_end - t_start) * sample_rate`).
-pub const MAX_SAMPLES: f64 = 1e9;
+/// Most output samples one run may produce (`(t_end - t_start) * sample_rate`), streamed
+/// or kept; a kept [`Response`] is also bounded by [`Simulation::memory_budget`].
+pub const MAX_SAMPLES: f64 = 1e8;
 
 /// Settings of one simulation run: the time span, the output grid, the initial state, and
 /// the [`Solver`] that integrates it (its settings are reachable through the setters here,
@@ -38,6 +39,7 @@ pub struct Simulation {
     sample_rate: f64,
     contact_events: bool,
     initial_state: Option<Vec<f64>>,
+    memory_budget: u64,
 }
 
 impl Simulation {
@@ -55,7 +57,34 @@ impl Simulation {
             sample_rate: 20e3,
             contact_events: true,
             initial_state: None,
+            memory_budget: Self::DEFAULT_MEMORY_BUDGET,
         }
+    }
+
+    /// The default [`memory_budget`](Simulation::memory_budget): 1 GiB.
+    pub const DEFAULT_MEMORY_BUDGET: u64 = 1 << 30;
+
+    /// Largest response [`GearPair::simulate`] may keep \[bytes\] (default
+    /// [`DEFAULT_MEMORY_BUDGET`](Simulation::DEFAULT_MEMORY_BUDGET)); a run whose
+    /// [`response_bytes`](Simulation::response_bytes) exceed it is refused before anything
+    /// is allocated. A streamed run ([`GearPair::simulate_with`]) keeps nothing and is
+    /// bounded by [`MAX_SAMPLES`] only.
+    pub fn memory_budget(mut self, bytes: u64) -> Self {
+        self.memory_budget = bytes;
+        self
+    }
+
+    /// Bytes one output sample takes in a [`Response`] (every column, 8 bytes per number).
+    pub fn bytes_per_sample() -> usize {
+        Sample::BYTES
+    }
+
+    /// The size of the response [`GearPair::simulate`] would keep \[bytes\], from the
+    /// number of samples on the output grid (impacts not counted; NaN for an invalid span
+    /// or sample rate).
+    pub fn response_bytes(&self) -> f64 {
+        let samples = ((self.t_end - self.t_start) * self.sample_rate).floor() + 1.0;
+        samples * Sample::BYTES as f64
     }
     /// Start time \[s\].
     pub fn t_start(mut self, t: f64) -> Self {
@@ -158,7 +187,10 @@ impl Simulation {
             return Err(Error::invalid(
                 "t_end",
                 self.t_end,
-                format!("must be finite and greater than t_start = {}", self.t_start),
+                format!(
+                    "must be finite and greater than t_start = {}",
+                    crate::error::Value::from(self.t_start)
+                ),
             ));
         }
         if !(self.sample_rate > 0.0) || !self.sample_rate.is_finite() {
@@ -168,16 +200,8 @@ impl Simulation {
                 "must be finite and positive",
             ));
         }
-        let samples = (self.t_end - self.t_start) * self.sample_rate;
-        if !(samples <= MAX_SAMPLES) {
-            return Err(Error::invalid(
-                "sample_rate",
-                self.sample_rate,
-                format!(
-                    "gives {samples:e} samples over the run; at most {MAX_SAMPLES:e} are allowed"
-                ),
-            ));
-        }
+        self.validate_grid()?;
+        self.validate_tolerances()?;
         if let Some(y0) = &self.initial_state {
             if y0.len() != pair.dim() {
                 return Err(Error::invalid(
@@ -188,6 +212,71 @@ impl Simulation {
             }
             if let Some(bad) = y0.iter().find(|v| !v.is_finite()) {
                 return Err(Error::invalid("initial_state", *bad, "must be finite"));
+            }
+        }
+        let adaptive = !matches!(self.solver.method(), Method::Rk4 { .. });
+        pair.check_budget(
+            self.t_start,
+            self.t_end,
+            self.solver.get_max_steps(),
+            adaptive,
+        )
+    }
+
+    /// The sample count of the output grid against [`MAX_SAMPLES`]: the error names
+    /// `sample_rate` above 1 MHz (50 times the default), `t_end` otherwise.
+    fn validate_grid(&self) -> Result<()> {
+        let samples = (self.t_end - self.t_start) * self.sample_rate;
+        if !(samples <= MAX_SAMPLES) {
+            return Err(self.grid_error(format!(
+                "gives {samples:.3e} samples over the run; at most {MAX_SAMPLES:e} are allowed"
+            )));
+        }
+        Ok(())
+    }
+
+    /// An error about the size of the output grid, naming its likelier cause.
+    fn grid_error(&self, reason: String) -> Error {
+        if self.sample_rate > 1e6 {
+            Error::invalid("sample_rate", self.sample_rate, reason)
+        } else {
+            Error::invalid("t_end", self.t_end, reason)
+        }
+    }
+
+    /// The memory budget of a kept response.
+    fn validate_memory(&self) -> Result<()> {
+        let bytes = self.response_bytes();
+        if !(bytes <= self.memory_budget as f64) {
+            return Err(self.grid_error(format!(
+                "the response would take {:.3e} bytes, above the memory budget of {:.3e} \
+                 (raise it with `memory_budget`, or stream with `simulate_with`)",
+                bytes, self.memory_budget as f64
+            )));
+        }
+        Ok(())
+    }
+
+    /// The tolerances in the pair's SI units: `rtol` in `[10 eps, 1)`, `atol` (and
+    /// `atol_rates`) normal and at most 1 (a metre, or a metre per second).
+    fn validate_tolerances(&self) -> Result<()> {
+        let rtol = self.solver.get_rtol();
+        if !(10.0 * f64::EPSILON..1.0).contains(&rtol) {
+            return Err(Error::invalid(
+                "rtol",
+                rtol,
+                "expected at least 10 eps = 2.2e-15 and below 1",
+            ));
+        }
+        for (name, atol) in [("atol", Some(self.atol)), ("atol_rates", self.atol_rates)] {
+            if let Some(a) = atol
+                && !(a.is_normal() && a > 0.0 && a <= 1.0)
+            {
+                return Err(Error::invalid(
+                    name,
+                    a,
+                    "expected a positive, normal number of at most 1 (metre, metre per second)",
+                ));
             }
         }
         Ok(())
@@ -239,6 +328,8 @@ struct Recorder<'a, O: ResponseObserver + ?Sized> {
     next: usize,
     last: usize,
     buf: Vec<f64>,
+    /// The first non-finite output, which stopped the run.
+    failure: Option<IntegrationError>,
 }
 
 impl<O: ResponseObserver + ?Sized> Recorder<'_, O> {
@@ -259,6 +350,10 @@ impl<O: ResponseObserver + ?Sized> Observer<f64> for Recorder<'_, O> {
             let t = self.time(self.next);
             step.dense(t, &mut self.buf);
             let s = self.pair.sample(t, &self.buf);
+            if let Some(column) = s.first_non_finite() {
+                self.failure = Some(IntegrationError::NonFiniteOutput { column, t });
+                return crate::ode::Control::Stop;
+            }
             self.out.on_sample(&s);
             self.next += 1;
         }
@@ -349,9 +444,17 @@ impl GearPair {
     /// ```
     pub fn simulate(&self, sim: &Simulation) -> Result<Response> {
         sim.validate(self)?;
-        // Reserve for the grid up front (bounded: the columns grow as needed beyond).
-        let expected = ((sim.t_end - sim.t_start) * sim.sample_rate).min(1e7) as usize + 2;
-        let mut response = Response::with_capacity(sim.sample_rate, expected);
+        sim.validate_memory()?;
+        // Reserve for the whole grid up front (bounded by the memory budget), without
+        // aborting if the allocation fails.
+        let expected = ((sim.t_end - sim.t_start) * sim.sample_rate) as usize + 2;
+        let mut response =
+            Response::try_with_capacity(sim.sample_rate, expected).ok_or_else(|| {
+                sim.grid_error(format!(
+                    "cannot allocate {:.3e} bytes for the response",
+                    sim.response_bytes()
+                ))
+            })?;
         let summary = self.simulate_with(sim, &mut response)?;
         response.set_stats(summary.stats);
         Ok(response)
@@ -374,7 +477,15 @@ impl GearPair {
             .unwrap_or_else(|| self.initial_state());
         let dt = 1.0 / sim.sample_rate;
         let last = ((sim.t_end - sim.t_start) / dt * (1.0 + 1e-12)).floor() as usize;
-        observer.on_sample(&self.sample(sim.t_start, &y0));
+        let first = self.sample(sim.t_start, &y0);
+        if let Some(column) = first.first_non_finite() {
+            return Err(IntegrationError::NonFiniteOutput {
+                column,
+                t: sim.t_start,
+            }
+            .into());
+        }
+        observer.on_sample(&first);
         let mut recorder = Recorder {
             pair: self,
             out: observer,
@@ -384,6 +495,7 @@ impl GearPair {
             next: 1,
             last,
             buf: vec![0.0; y0.len()],
+            failure: None,
         };
         let mut solver = sim.solver.clone();
         if let Some(rates) = sim.atol_rates {
@@ -398,6 +510,9 @@ impl GearPair {
             solver = solver.event_mask(mask);
         }
         let solution = solver.solve(self, sim.t_start, &y0, sim.t_end, &mut recorder)?;
+        if let Some(e) = recorder.failure {
+            return Err(e.into());
+        }
         Ok(RunSummary {
             stats: solution.stats,
             samples: recorder.next,

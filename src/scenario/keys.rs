@@ -31,7 +31,27 @@ const KEYS: &[(&str, &str)] = &[
     ("drag_torque", "gear_load.drag_torque"),
     ("t_end", "run.t_end"),
     ("sample_rate", "run.sample_hz"),
+    ("rtol", "run.rtol"),
+    ("atol", "run.atol"),
+    ("step", "run.rk4_step"),
+    ("max_step", "run.rk4_step"),
+    // The step budget is not a scenario key: the run's length is what exceeds it.
+    ("max_steps", "run.t_end"),
 ];
+
+/// [`key_of`] for the names of warnings, as a static string (bearing names map to theirs).
+pub(super) fn static_key_of(name: &'static str) -> &'static str {
+    const BEARINGS: [(&str, &str); 4] = [
+        ("bearing_stiffness.pinion_x", "bearings.stiffness.pinion_x"),
+        ("bearing_stiffness.gear_x", "bearings.stiffness.gear_x"),
+        ("bearing_stiffness.pinion_y", "bearings.stiffness.pinion_y"),
+        ("bearing_stiffness.gear_y", "bearings.stiffness.gear_y"),
+    ];
+    KEYS.iter()
+        .chain(BEARINGS.iter())
+        .find(|(n, _)| *n == name)
+        .map_or(name, |(_, k)| k)
+}
 
 pub(super) fn key_of(name: &str) -> String {
     if let Some(rest) = name.strip_prefix("bearing_stiffness") {
@@ -54,11 +74,11 @@ pub(super) fn in_scenario(e: Error) -> Error {
             reason,
         } => Error::Scenario {
             key: key_of(name),
-            reason: format!("{name} = {value}: {reason}"),
+            reason: crate::error::compact_numbers(format!("{name} = {value}: {reason}")),
         },
         Error::InvalidGeometry { reason } => Error::Scenario {
             key: "gears".into(),
-            reason,
+            reason: crate::error::compact_numbers(reason),
         },
         other => other,
     }

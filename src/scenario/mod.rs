@@ -212,10 +212,19 @@ impl Scenario {
         )?;
         check(
             "mesh.smoothing",
-            m.smoothing > 0.0 && m.smoothing < m.backlash,
+            m.smoothing > 0.0 && m.smoothing.is_finite(),
             m.smoothing,
-            "0 < smoothing < backlash",
+            "a finite positive smoothing [m]",
         )?;
+        // Smoothing and backlash are compared: blame the one further (by ratio) from the
+        // paper's value, 1 um and 40 um.
+        let off = |v: f64, paper: f64| (v / paper).ln().abs();
+        let (key, value) = if off(m.backlash, 40e-6) > off(m.smoothing, 1e-6) {
+            ("mesh.backlash", m.backlash)
+        } else {
+            ("mesh.smoothing", m.smoothing)
+        };
+        check(key, m.smoothing < m.backlash, value, "smoothing < backlash")?;
         let r = &self.run;
         check(
             "run.rtol",
@@ -311,6 +320,40 @@ impl Scenario {
             LoadSharingName::Uniform => builder.load_sharing(UniformSharing),
         };
         builder.build().map_err(in_scenario)
+    }
+
+    /// Readable warnings about doubtful but valid values ([`GearPair::warnings`] and
+    /// [`Simulation::warnings`], with the parameter renamed to its scenario key), and a
+    /// `run.rk4_step` that the chosen integrator ignores.
+    ///
+    /// # Errors
+    /// As [`Scenario::pair`] and [`Scenario::simulation`].
+    ///
+    /// # Examples
+    /// ```
+    /// let mut s = geardyn::Scenario::paper();
+    /// assert!(s.warnings()?.is_empty());
+    /// s.run.rk4_step = Some(1e-6);
+    /// assert_eq!(s.warnings()?[0].parameter, "run.rk4_step");
+    /// # Ok::<(), geardyn::Error>(())
+    /// ```
+    pub fn warnings(&self) -> Result<Vec<crate::pair::Warning>> {
+        let mut out = self.pair()?.warnings();
+        out.extend(self.simulation()?.warnings());
+        for w in &mut out {
+            w.parameter = keys::static_key_of(w.parameter);
+        }
+        if let (Some(step), false) = (
+            self.run.rk4_step,
+            self.run.integrator == IntegratorName::Rk4,
+        ) {
+            out.push(crate::pair::Warning {
+                parameter: "run.rk4_step",
+                value: step,
+                message: "ignored: the integrator is not \"rk4\"".into(),
+            });
+        }
+        Ok(out)
     }
 
     /// The run settings of this scenario (checked by [`Scenario::validate`], which

@@ -157,7 +157,10 @@ impl Spectrum {
             return Err(Error::invalid(
                 "f_lo",
                 f_lo,
-                format!("expected less than f_hi = {f_hi} [Hz]"),
+                format!(
+                    "expected less than f_hi = {} [Hz]",
+                    crate::error::Value::from(f_hi)
+                ),
             ));
         }
         // Bins within a rounding error of an edge belong to the band, so that edges
@@ -183,9 +186,18 @@ impl Spectrum {
     /// # Errors
     ///
     /// [`Error::InvalidParameter`] naming `f_lo` or `f_hi` if one is not finite, or `f_lo`
-    /// if `f_lo >= f_hi`. A band without bins is not an error: its energy is 0.
+    /// if `f_lo >= f_hi`; `signal` if the power overflows (amplitudes above about 1e154).
+    /// A band without bins is not an error: its energy is 0.
     pub fn band_energy(&self, f_lo: f64, f_hi: f64) -> Result<f64> {
-        Ok(self.band(f_lo, f_hi)?.map(|k| self.power(k)).sum())
+        let energy: f64 = self.band(f_lo, f_hi)?.map(|k| self.power(k)).sum();
+        if !energy.is_finite() {
+            return Err(Error::invalid(
+                "signal",
+                energy,
+                "the band's power overflows: amplitudes above about 1e154 cannot be squared",
+            ));
+        }
+        Ok(energy)
     }
 
     /// RMS-summed amplitude in the band `f_lo <= f <= f_hi` [signal unit]:
@@ -218,7 +230,10 @@ impl Spectrum {
             return Err(Error::invalid(
                 "frequency",
                 frequency,
-                format!("expected a frequency in [0, {nyquist}] [Hz]"),
+                format!(
+                    "expected a frequency in [0, {}] [Hz]",
+                    crate::error::Value::from(nyquist)
+                ),
             ));
         }
         let k = (frequency / self.resolution).round() as usize;

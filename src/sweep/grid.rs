@@ -327,6 +327,9 @@ pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
         .collect())
 }
 
+/// Most times [`poincare_times`] returns: 1e7 (80 MB).
+pub const MAX_POINCARE_TIMES: f64 = 1e7;
+
 /// Sample times for a Poincaré section \[s\]: once per excitation `period` \[s\], starting at
 /// `t_transient` \[s\] (when the transient has died out) and ending at the last such time not
 /// after `t_end` \[s\]: `t_k = t_transient + k period` for `k = 0, 1, ...`.
@@ -351,7 +354,7 @@ pub fn logspace(start: f64, end: f64, n: usize) -> Result<Vec<f64>> {
 /// # Errors
 ///
 /// [`Error::InvalidParameter`] naming `period` if it is not positive and finite, if it
-/// gives more than 1e9 times, or if it is too fine for the floating-point resolution of
+/// gives more than [`MAX_POINCARE_TIMES`] times, or if it is too fine for the floating-point resolution of
 /// the times: when there are at least two times and `period` is below
 /// `f64::EPSILON / 2` times the larger of `|t_transient|` and `|t_end|` (half the spacing
 /// of the `f64` values there, at least), or when two consecutive times round to the same
@@ -371,11 +374,15 @@ pub fn poincare_times(t_transient: f64, period: f64, t_end: f64) -> Result<Vec<f
         return Ok(Vec::new());
     }
     let count = ((t_end - t_transient) / period + 1e-9).floor();
-    if count >= 1e9 {
+    if count >= MAX_POINCARE_TIMES {
         return Err(Error::invalid(
             "period",
             period,
-            format!("gives more than 1e9 sample times up to t_end = {t_end} [s]"),
+            format!(
+                "gives {count:.3e} sample times up to t_end = {t_end:e} s: more than {MAX_POINCARE_TIMES:e} \
+                 ({} MB)",
+                (MAX_POINCARE_TIMES as usize * 8) >> 20
+            ),
         ));
     }
     // The spacing of the `f64` values near the largest time is at least `resolution`; a
@@ -397,9 +404,11 @@ pub fn poincare_times(t_transient: f64, period: f64, t_end: f64) -> Result<Vec<f
     if count >= 1.0 && period < resolution {
         return Err(too_fine());
     }
-    let times: Vec<f64> = (0..=count as usize)
-        .map(|k| t_transient + k as f64 * period)
-        .collect();
+    let mut times = Vec::new();
+    times
+        .try_reserve_exact(count as usize + 1)
+        .map_err(|_| Error::invalid("period", period, "cannot allocate the sample times"))?;
+    times.extend((0..=count as usize).map(|k| t_transient + k as f64 * period));
     if times.windows(2).any(|w| !(w[1] > w[0])) {
         return Err(too_fine());
     }

@@ -12,5 +12,5 @@
 mod grid;
 mod run;
 
-pub use grid::{Grid, linspace, logspace, poincare_times};
+pub use grid::{Grid, MAX_POINCARE_TIMES, linspace, logspace, poincare_times};
 pub use run::{Parallelism, sweep, sweep_grid};

@@ -1,6 +1,7 @@
 //! Post-processing: spectra, rattle metrics, sweeps and grids, Poincaré sections, and the
 //! inputs they must reject.
 
+mod hostile;
 mod inputs;
 mod rattle;
 mod spectrum;

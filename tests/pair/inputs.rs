@@ -169,10 +169,10 @@ fn simulation_rejects_bad_settings() {
             other => panic!("{name}: {other:?}"),
         }
     }
-    // Bad tolerances are the integrator's to reject.
+    // Tolerances outside the pair's meaningful range are the simulation's to reject.
     assert!(matches!(
         pair.simulate(&Simulation::new(0.1).rtol(-1.0)),
-        Err(Error::Integration(_))
+        Err(Error::InvalidParameter { name: "rtol", .. })
     ));
     assert!(matches!(
         pair.simulate(&Simulation::new(0.1).max_steps(10)),

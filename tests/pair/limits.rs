@@ -65,8 +65,12 @@ fn the_stop_time_search_ends_far_from_t_zero() {
     // stops changing there.
     let r = pair(PrescribedMotion::new(0.0, 1000.0, 30.0, 0.0).unwrap())
         .simulate(&Simulation::new(1e16 + 2.0).t_start(1e16).max_steps(100));
+    // (The bearings' damping rate alone needs more steps than the budget: refused at once.)
     assert!(
-        matches!(r, Err(Error::Integration(_))),
+        matches!(
+            r,
+            Err(Error::Integration(_) | Error::InvalidParameter { .. })
+        ),
         "{:?}",
         r.map(|_| ())
     );

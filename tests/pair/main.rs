@@ -4,8 +4,10 @@
 
 mod accuracy;
 mod bad_input;
+mod hostile;
 mod inputs;
 mod limits;
 mod modes;
 mod paper_findings;
 mod physics;
+mod random_inputs;
