@@ -2,13 +2,16 @@
 //! by a finite `Ok` or by a typed error naming the parameter, never by a NaN in an `Ok`, a
 //! panic, a long run before the error or an allocation beyond the memory budget.
 
+#[cfg(feature = "serde")]
+use geardyn::Scenario;
 use geardyn::ode::Method;
 use geardyn::{
     Error, GearGeometry, GearPair, IntegrationError, PinionDrive, PrescribedMotion, Response,
-    Sample, Scenario, Simulation, TabulatedStiffness,
+    Sample, Simulation, TabulatedStiffness,
 };
 
 /// The bundled paper scenario.
+#[cfg(feature = "serde")]
 const PAPER: &str = include_str!("../../examples/scenarios/paper.toml");
 
 /// The first non-finite column of a sample, if any.
@@ -109,6 +112,12 @@ fn an_overflowing_excitation_frequency_is_refused() {
         PrescribedMotion::new(0.0, 0.0, f64::MAX, 0.0),
         "excitation_frequency",
     );
+}
+
+/// Defect 2: the scenario key `excitation_hz = 1.7976931348623157e308` is refused.
+#[cfg(feature = "serde")]
+#[test]
+fn an_overflowing_excitation_frequency_is_refused_in_a_scenario() {
     let text = PAPER.replace(
         "excitation_hz = 30.0",
         "excitation_hz = 1.7976931348623157e308",
@@ -241,6 +250,7 @@ fn responses_beyond_the_memory_budget_are_refused() {
 }
 
 /// Defect 8: errors name the key the user wrote and the value in a short form.
+#[cfg(feature = "serde")]
 #[test]
 fn scenario_errors_name_the_right_key() {
     let paper = PAPER;

@@ -7,8 +7,10 @@
 //! A few hundred cases run in the normal suite; `cargo test --release --test pair --
 //! --ignored random_inputs` runs many more.
 
+#[cfg(feature = "serde")]
+use geardyn::Scenario;
 use geardyn::ode::Method;
-use geardyn::{Error, GearPair, IntegrationError, PrescribedMotion, Scenario, Simulation};
+use geardyn::{Error, GearPair, IntegrationError, PrescribedMotion, Simulation};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 
@@ -174,9 +176,11 @@ fn run_case(c: &Case) -> Result<(), TestCaseError> {
 }
 
 /// The bundled paper scenario.
+#[cfg(feature = "serde")]
 const PAPER: &str = include_str!("../../examples/scenarios/paper.toml");
 
 /// The numeric values of the paper scenario, by line, to replace one at a time.
+#[cfg(feature = "serde")]
 fn numeric_lines() -> Vec<usize> {
     PAPER
         .lines()
@@ -192,6 +196,7 @@ fn numeric_lines() -> Vec<usize> {
         .collect()
 }
 
+#[cfg(feature = "serde")]
 fn run_scenario(line: usize, value: f64) -> Result<(), TestCaseError> {
     let text: Vec<String> = PAPER
         .lines()
@@ -236,14 +241,17 @@ fn campaign(cases: u32) {
     };
     let mut runner = TestRunner::new(config.clone());
     runner.run(&case(), |c| run_case(&c)).unwrap();
-    let lines = numeric_lines();
-    assert!(lines.len() > 20, "{}", lines.len());
-    let mut runner = TestRunner::new(config);
-    runner
-        .run(&(prop::sample::select(lines), hostile()), |(l, v)| {
-            run_scenario(l, v)
-        })
-        .unwrap();
+    #[cfg(feature = "serde")]
+    {
+        let lines = numeric_lines();
+        assert!(lines.len() > 20, "{}", lines.len());
+        let mut runner = TestRunner::new(config);
+        runner
+            .run(&(prop::sample::select(lines), hostile()), |(l, v)| {
+                run_scenario(l, v)
+            })
+            .unwrap();
+    }
 }
 
 #[test]
