@@ -19,7 +19,8 @@ fuzz_target!(|data: &[u8]| {
     let (Ok(pair), Ok(sim)) = (scenario.pair(), scenario.simulation()) else {
         return;
     };
-    let sim = sim.t_end(sim.get_t_end().min(1e-3)).max_steps(20_000);
+    let t_end = sim.get_t_end().min(1e-3);
+    let sim = sim.t_end(t_end).max_steps(20_000);
     match pair.simulate(&sim) {
         Ok(r) => {
             for s in r.samples() {
