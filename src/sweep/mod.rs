@@ -14,6 +14,6 @@ mod grid;
 mod run;
 mod shard;
 
-pub use grid::{Grid, linspace, logspace, poincare_times};
+pub use grid::{Grid, MAX_POINCARE_TIMES, linspace, logspace, poincare_times};
 pub use run::{Parallelism, sweep, sweep_grid};
 pub use shard::{Shard, merge_shards};

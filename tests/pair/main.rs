@@ -5,8 +5,10 @@
 mod accuracy;
 mod bad_input;
 mod from_teeth;
+mod hostile;
 mod inputs;
 mod limits;
 mod modes;
 mod paper_findings;
 mod physics;
+mod random_inputs;

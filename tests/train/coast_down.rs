@@ -9,7 +9,9 @@ use geardyn::{DionContact, PrescribedMotion, Simulation};
 #[test]
 fn idlers_coast_down_as_the_closed_form_says() {
     let omega_in = 100.0;
-    let wide = DionContact::new(5e-3, 1e-6, 4.0 / 3.0, 67.0).unwrap();
+    // The widest backlash the builder accepts: just under the 2 mm module.
+    let half_backlash = 0.9e-3;
+    let wide = DionContact::new(half_backlash, 1e-6, 4.0 / 3.0, 67.0).unwrap();
     let idlers = [(2.3e-3, 0.01, 2e-4), (1.5e-3, 0.02, 5e-5)]; // J, T, c
     let train = GearTrain::builder()
         .body(Body::new("in", 1e-4))
@@ -32,7 +34,7 @@ fn idlers_coast_down_as_the_closed_form_says() {
         .build()
         .unwrap();
     let r = train
-        .simulate(&Simulation::new(0.1).rtol(1e-10).sample_rate(1e3))
+        .simulate(&Simulation::new(0.04).rtol(1e-10).sample_rate(1e3))
         .unwrap();
     let ratio = 19.0 / 48.0;
     for (m, &(j, torque, c)) in idlers.iter().enumerate() {
@@ -53,6 +55,6 @@ fn idlers_coast_down_as_the_closed_form_says() {
         }
         // The gap opened but stayed inside the wide backlash.
         let last = *mesh.dte().last().unwrap();
-        assert!(last > 1e-4 && last < 5e-3, "{last}");
+        assert!(last > 1e-4 && last < half_backlash, "{last}");
     }
 }
