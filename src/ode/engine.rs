@@ -28,7 +28,7 @@ pub(crate) enum Atol<T> {
 
 impl<T: Float> Atol<T> {
     #[inline]
-    fn get(&self, i: usize) -> T {
+    pub(crate) fn get(&self, i: usize) -> T {
         match self {
             Atol::Scalar(a) => *a,
             Atol::PerComponent(v) => v[i],
@@ -479,45 +479,62 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         iord: T,
         hmax: T,
     ) -> T {
-        let n = self.n;
-        let mut dnf = T::zero();
-        let mut dny = T::zero();
-        for i in 0..n {
-            let sk = self.atol.get(i) + self.rtol * y[i].abs();
-            dnf = dnf + (self.k[0][i] / sk) * (self.k[0][i] / sk);
-            dny = dny + (y[i] / sk) * (y[i] / sk);
-        }
-        let tiny = cst::<T>(1e-10);
-        let mut h = if dnf <= tiny || dny <= tiny {
-            cst(1e-6)
-        } else {
-            (dny / dnf).sqrt() * cst(0.01)
-        };
-        h = h.min(hmax);
-        for i in 0..n {
-            self.ytmp[i] = y[i] + h * self.k[0][i];
-        }
+        let (k0, rest) = self.k.split_at_mut(1);
         // Stage 1's buffer serves as F1.
-        sys.rhs(t + h, &self.ytmp, &mut self.k[1]);
-        let mut der2 = T::zero();
-        for i in 0..n {
-            let sk = self.atol.get(i) + self.rtol * y[i].abs();
-            let d = (self.k[1][i] - self.k[0][i]) / sk;
-            der2 = der2 + d * d;
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if der12 <= cst(1e-15) {
-            cst::<T>(1e-6).max(h.abs() * cst(1e-3))
-        } else {
-            (cst::<T>(0.01) / der12).powf(T::one() / iord)
-        };
-        let h = (cst::<T>(100.0) * h.abs()).min(h1).min(hmax);
-        if h.is_finite() && h > T::zero() {
-            h
-        } else {
-            cst::<T>(1e-6).min(hmax)
-        }
+        let scratch = (&mut self.ytmp[..], &mut rest[0][..]);
+        let tol = (self.rtol, &self.atol);
+        hinit(sys, (t, y, &k0[0]), scratch, tol, iord, hmax)
+    }
+}
+
+/// Hairer's `HINIT`: initial step-size guess at `(t, y)` with `f0 = f(t, y)` for a method of
+/// order `iord`, at most `hmax`; `ytmp` and `f1` are scratch of the state's length. Costs
+/// one evaluation.
+pub(crate) fn hinit<T: Float, S: OdeSystem<T> + ?Sized>(
+    sys: &S,
+    (t, y, f0): (T, &[T], &[T]),
+    (ytmp, f1): (&mut [T], &mut [T]),
+    (rtol, atol): (T, &Atol<T>),
+    iord: T,
+    hmax: T,
+) -> T {
+    let n = y.len();
+    let mut dnf = T::zero();
+    let mut dny = T::zero();
+    for i in 0..n {
+        let sk = atol.get(i) + rtol * y[i].abs();
+        dnf = dnf + (f0[i] / sk) * (f0[i] / sk);
+        dny = dny + (y[i] / sk) * (y[i] / sk);
+    }
+    let tiny = cst::<T>(1e-10);
+    let mut h = if dnf <= tiny || dny <= tiny {
+        cst(1e-6)
+    } else {
+        (dny / dnf).sqrt() * cst(0.01)
+    };
+    h = h.min(hmax);
+    for i in 0..n {
+        ytmp[i] = y[i] + h * f0[i];
+    }
+    sys.rhs(t + h, ytmp, f1);
+    let mut der2 = T::zero();
+    for i in 0..n {
+        let sk = atol.get(i) + rtol * y[i].abs();
+        let d = (f1[i] - f0[i]) / sk;
+        der2 = der2 + d * d;
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= cst(1e-15) {
+        cst::<T>(1e-6).max(h.abs() * cst(1e-3))
+    } else {
+        (cst::<T>(0.01) / der12).powf(T::one() / iord)
+    };
+    let h = (cst::<T>(100.0) * h.abs()).min(h1).min(hmax);
+    if h.is_finite() && h > T::zero() {
+        h
+    } else {
+        cst::<T>(1e-6).min(hmax)
     }
 }
 

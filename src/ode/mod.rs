@@ -6,7 +6,9 @@
 //!   scalar (`num_traits::Float`, `f64` by default).
 //! - [`Method`]: classical RK4 at a fixed step, Dormand-Prince 5(4) (`DOPRI5`, MATLAB's
 //!   `ode45`) and 8(5,3) (`DOP853`), ports of Hairer's codes. The methods are data (a
-//!   tableau each) run by one engine.
+//!   tableau each) run by one engine. And Kennedy & Carpenter's additive (IMEX) method
+//!   ARK4(3)6L\[2\]SA (`Ark43`), implicit in a constant linear part the system may declare
+//!   ([`OdeSystem::linear_part`]) and explicit in the rest.
 //! - [`Solver`]: the settings, validated once per solve, and the entry points
 //!   ([`solve`](Solver::solve), [`solve_at`](Solver::solve_at)). The loop lands on stop
 //!   times, locates events on the dense output (all of them, or those an
@@ -91,13 +93,17 @@
 //! Nonstiff Problems*, 2nd ed., Springer 1993 (codes `DOPRI5` and `DOP853`).
 //! J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta formulae", J. Comput.
 //! Appl. Math. 6 (1980) 19-26. L. F. Shampine, "Some practical Runge-Kutta formulas",
-//! Math. Comp. 46 (1986) 135-150 (DOPRI5's dense output).
+//! Math. Comp. 46 (1986) 135-150 (DOPRI5's dense output). C. A. Kennedy, M. H. Carpenter,
+//! "Additive Runge-Kutta schemes for convection-diffusion-reaction equations", Appl. Numer.
+//! Math. 44 (2003) 139-181 (ARK4(3)6L\[2\]SA).
 
+mod ark;
 mod controller;
 mod driver;
 mod engine;
 mod events;
 mod illinois;
+mod linear;
 mod observer;
 mod solution;
 mod solver;

@@ -4,6 +4,7 @@
 // House style rejects NaN with negated comparisons (`!(x > 0)` is true for NaN).
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+use super::ark::Ark;
 use super::driver::{Settings, run};
 use super::engine::{Atol, Engine, cst};
 use super::observer::{Observer, Sampler};
@@ -34,6 +35,13 @@ pub enum Method<T = f64> {
     /// Dormand-Prince 8(5,3), a port of Hairer's `DOP853`: 12 evaluations per step, 7th-order
     /// dense output at 3 more evaluations on the steps where it is used.
     Dop853,
+    /// Kennedy & Carpenter's additive (IMEX) Runge-Kutta ARK4(3)6L\[2\]SA: the system's
+    /// [`linear_part`](OdeSystem::linear_part) `L` implicit (L-stable, a factorisation of
+    /// `I - h L / 4` per step size), the rest explicit; 4th order with a 3rd-order error
+    /// estimate, cubic Hermite dense output, 6 evaluations per step. Stiff linear terms
+    /// (overdamped supports) then no longer bound the step. Without a linear part it is
+    /// its explicit half alone.
+    Ark43,
 }
 
 /// The integrator: a method and its settings. Setters are infallible; [`solve`](Solver::solve)
@@ -456,6 +464,10 @@ impl<T: Float> Solver<T> {
             }
             Method::Dop853 => {
                 let stepper = Engine::<T, Dop853Scheme>::new(n, rtol, atol);
+                run(&settings, stepper, system, problem, observer)
+            }
+            Method::Ark43 => {
+                let stepper = Ark::new(system, n, rtol, atol)?;
                 run(&settings, stepper, system, problem, observer)
             }
         }

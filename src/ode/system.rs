@@ -91,6 +91,55 @@ pub trait OdeSystem<T: Float = f64> {
     /// system with very many switches may stop appending there instead of computing them
     /// all.
     fn stop_times(&self, _t0: T, _t_end: T, _limit: usize, _out: &mut Vec<T>) {}
+
+    /// Declares a linear part with constant coefficients, `f(t, y) = L y + N(t, y)`: writes
+    /// `L` row by row into `l` (`dim() * dim()` values, all zero on entry; `l[i * dim() + j]`
+    /// is `df_i / dy_j`) and returns `true`. By default there is none (`false`).
+    ///
+    /// [`rhs`](OdeSystem::rhs) still returns the whole `f`; the non-linear rest is taken as
+    /// `N = f - L y`, so any `L` gives a consistent split, and a good one holds the stiff
+    /// linear terms (stiff springs and dampers), whose step limit it lifts. Only the
+    /// additive method [`Method::Ark43`](super::Method::Ark43) uses it (implicitly, through
+    /// a factorisation of `I - h gamma L`); the explicit methods ignore it. Called once per
+    /// solve; a non-finite entry is refused with
+    /// [`InvalidSetting`](crate::IntegrationError::InvalidSetting) naming `linear_part`.
+    ///
+    /// # Examples
+    ///
+    /// A stiff damped oscillator `x'' = -k x - c x'`, wholly linear:
+    ///
+    /// ```
+    /// use geardyn::ode::{Method, OdeSystem, Solver};
+    ///
+    /// struct Damped {
+    ///     k: f64, // stiffness per mass [1/s^2]
+    ///     c: f64, // damping per mass [1/s]
+    /// }
+    ///
+    /// impl OdeSystem for Damped {
+    ///     fn dim(&self) -> usize {
+    ///         2
+    ///     }
+    ///     fn rhs(&self, _t: f64, y: &[f64], dydt: &mut [f64]) {
+    ///         dydt[0] = y[1];
+    ///         dydt[1] = -self.k * y[0] - self.c * y[1];
+    ///     }
+    ///     fn linear_part(&self, l: &mut [f64]) -> bool {
+    ///         l.copy_from_slice(&[0.0, 1.0, -self.k, -self.c]);
+    ///         true
+    ///     }
+    /// }
+    ///
+    /// let stiff = Damped { k: 1.0, c: 1e6 };
+    /// let solution = Solver::new(Method::Ark43).solve(&stiff, 0.0, &[1.0, 0.0], 1.0, &mut ())?;
+    /// // Slow mode exp(-k t / c): the explicit methods would need about 10^6 steps.
+    /// assert!(solution.stats.steps < 200);
+    /// assert!((solution.y[0] - (-1e-6f64).exp()).abs() < 1e-5);
+    /// # Ok::<(), geardyn::IntegrationError>(())
+    /// ```
+    fn linear_part(&self, _l: &mut [T]) -> bool {
+        false
+    }
 }
 
 impl<T: Float, S: OdeSystem<T> + ?Sized> OdeSystem<T> for &S {
@@ -111,5 +160,8 @@ impl<T: Float, S: OdeSystem<T> + ?Sized> OdeSystem<T> for &S {
     }
     fn stop_times(&self, t0: T, t_end: T, limit: usize, out: &mut Vec<T>) {
         (**self).stop_times(t0, t_end, limit, out)
+    }
+    fn linear_part(&self, l: &mut [T]) -> bool {
+        (**self).linear_part(l)
     }
 }

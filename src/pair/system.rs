@@ -58,6 +58,26 @@ impl OdeSystem<f64> for GearPair {
         }
     }
 
+    /// The constant-coefficient linear terms: every position's rate, the bearing springs
+    /// and dampers on the four lateral motions and the gear's shaft damping on the lag's
+    /// rate (see docs/theory.md, section 12). The mesh, friction, drag and drive stay in
+    /// the non-linear rest.
+    fn linear_part(&self, l: &mut [f64]) -> bool {
+        let n = self.positions();
+        let dim = 2 * n;
+        for i in 0..n {
+            l[i * dim + n + i] = 1.0;
+        }
+        let inv_mass = [self.inv_mass[0], self.inv_mass[1]];
+        for j in 0..4 {
+            let (row, m) = ((n + 1 + j) * dim, inv_mass[j % 2]);
+            l[row + 1 + j] = -self.bearing_stiffness[j] * m;
+            l[row + n + 1 + j] = -self.bearing_damping[j] * m;
+        }
+        l[n * dim + n] = -self.shaft_damping * self.inv_inertia[1];
+        true
+    }
+
     fn event_count(&self) -> usize {
         self.event_map.len()
     }

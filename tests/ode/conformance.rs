@@ -52,6 +52,7 @@ fn order_of_convergence() {
         (Method::Rk4 { step: 0.0 }, 4.0, [8, 16, 32]),
         (Method::Dopri5, 5.0, [32, 64, 128]),
         (Method::Dop853, 8.0, [4, 8, 16]),
+        (Method::Ark43, 4.0, [16, 32, 64]),
     ];
     for (method, p, ns) in cases {
         let errors: Vec<f64> = ns.iter().map(|&n| fixed_step_error(method, n)).collect();
@@ -137,6 +138,9 @@ fn dense_output_is_continuous_and_accurate() {
         // RK4's cubic Hermite output at h = 1e-3 is accurate to ~h^4.
         let bound = match method {
             Method::Rk4 { .. } => 1e-9,
+            // Ark43's dense output is the cubic Hermite interpolant, one order below the
+            // 4th-order steps.
+            Method::Ark43 => 10.0 * DENSE_TOL_FACTOR * tol,
             _ => DENSE_TOL_FACTOR * tol,
         };
         assert!(
@@ -343,7 +347,7 @@ fn failures_are_errors_never_hangs() {
     ));
     // A tolerance that cannot be met: the step across the unannounced jump of `f` at
     // t = 1.5 has an error estimate proportional to h / 1e-30.
-    for method in [Method::Dopri5, Method::Dop853] {
+    for method in [Method::Dopri5, Method::Dop853, Method::Ark43] {
         let r = Solver::new(method)
             .rtol(1e-30)
             .atol(1e-30)
@@ -425,6 +429,7 @@ fn runs_in_f32() {
         Method::Rk4 { step: 0.01f32 },
         Method::Dopri5,
         Method::Dop853,
+        Method::Ark43,
     ] {
         let sol = Solver::new(method)
             .rtol(1e-5)

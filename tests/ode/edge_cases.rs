@@ -5,12 +5,17 @@
 use geardyn::IntegrationError;
 use geardyn::ode::{Event, EventAction, Method, Observer, OdeSystem, Sampler, Solver};
 
-fn adaptive() -> [Method; 2] {
-    [Method::Dopri5, Method::Dop853]
+fn adaptive() -> [Method; 3] {
+    [Method::Dopri5, Method::Dop853, Method::Ark43]
 }
 
-fn all_methods() -> [Method; 3] {
-    [Method::Dopri5, Method::Dop853, Method::Rk4 { step: 0.01 }]
+fn all_methods() -> [Method; 4] {
+    [
+        Method::Dopri5,
+        Method::Dop853,
+        Method::Rk4 { step: 0.01 },
+        Method::Ark43,
+    ]
 }
 
 /// `y' = 1`.
@@ -85,8 +90,13 @@ fn a_tolerance_below_the_states_scale_is_too_small_not_a_non_finite_state() {
             1.0,
             &mut (),
         );
+        // Ark43's error estimate keeps a round-off floor of about eps h^2 |y''|, which
+        // 1e-300 cannot meet until the step is so small that the budget runs out first:
+        // a budget error, not a non-finite state either.
+        let budget =
+            method == Method::Ark43 && matches!(r, Err(IntegrationError::TooManySteps { .. }));
         assert!(
-            matches!(r, Err(IntegrationError::StepSizeTooSmall { .. })),
+            budget || matches!(r, Err(IntegrationError::StepSizeTooSmall { .. })),
             "{method:?}: {r:?}"
         );
     }

@@ -5,6 +5,7 @@
 mod conformance;
 mod edge_cases;
 mod events;
+mod imex;
 mod reference;
 mod stop_times;
 mod support;

@@ -4,8 +4,13 @@
 use geardyn::ode::{Direction, Method, OdeSystem};
 
 /// Every integrator, for the conformance harness.
-pub fn all_methods() -> [Method; 3] {
-    [Method::Rk4 { step: 1e-3 }, Method::Dopri5, Method::Dop853]
+pub fn all_methods() -> [Method; 4] {
+    [
+        Method::Rk4 { step: 1e-3 },
+        Method::Dopri5,
+        Method::Dop853,
+        Method::Ark43,
+    ]
 }
 
 /// Arenstorf orbit (Hairer, Nørsett & Wanner, section II.0), a closed orbit of the

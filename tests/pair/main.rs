@@ -4,6 +4,7 @@
 
 mod accuracy;
 mod bad_input;
+mod imex;
 mod inputs;
 mod limits;
 mod modes;
