@@ -1,7 +1,9 @@
-//! Runs one scenario file and writes its response as CSV.
+//! Runs one scenario file and writes its response as CSV, or as a NumPy `.npy` structured
+//! array (named columns, read with `numpy.load`) if the output file ends in `.npy`.
 //!
 //! ```sh
 //! cargo run --release --example simulate -- examples/scenarios/paper.toml out/paper.csv
+//! cargo run --release --example simulate -- examples/scenarios/paper.toml out/paper.npy
 //! ```
 //!
 //! The scenario format (TOML, SI units) is documented on `geardyn::Scenario`; the paper's
@@ -12,8 +14,8 @@ use geardyn::{Flank, Scenario};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [scenario_path, csv_path] = args.as_slice() else {
-        eprintln!("usage: simulate SCENARIO.toml OUT.csv");
+    let [scenario_path, out_path] = args.as_slice() else {
+        eprintln!("usage: simulate SCENARIO.toml OUT.csv|OUT.npy");
         eprintln!("example: simulate examples/scenarios/paper.toml out/paper.csv");
         std::process::exit(2);
     };
@@ -24,7 +26,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let started = std::time::Instant::now();
     let response = pair.simulate(&sim).map_err(|e| e.to_string())?;
     let elapsed = started.elapsed();
-    response.write_csv(csv_path).map_err(|e| e.to_string())?;
+    let npy = std::path::Path::new(out_path)
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("npy"));
+    if npy {
+        response.write_npy(out_path).map_err(|e| e.to_string())?;
+    } else {
+        response.write_csv(out_path).map_err(|e| e.to_string())?;
+    }
     println!(
         "simulated {} s of {scenario_path} in {:.1} ms ({} steps, {} rejected, {} rhs evaluations)",
         sim.get_t_end() - sim.get_t_start(),
@@ -38,6 +47,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         response.impacts_on(Flank::Drive).count(),
         response.impacts_on(Flank::Coast).count()
     );
-    println!("wrote {} rows to {csv_path}", response.len());
+    println!("wrote {} rows to {out_path}", response.len());
     Ok(())
 }

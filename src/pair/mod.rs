@@ -11,6 +11,7 @@ mod drive;
 mod layout;
 mod model;
 mod modes;
+mod npy;
 mod poles;
 mod response;
 mod simulate;

@@ -4,6 +4,7 @@
 //! [`Sample`], the columns of [`Response`] and their accessors, and the CSV layout
 //! ([`CSV_HEADER`], one row per sample) all follow from it, in its order.
 
+use super::npy::NpyField;
 use crate::geometry::Flank;
 use crate::ode::Stats;
 
@@ -183,6 +184,18 @@ macro_rules! columns {
         }
 
         impl Response {
+            /// The NumPy type string of every column, in column order.
+            pub(crate) fn npy_descrs() -> Vec<&'static str> {
+                vec![<$fty as NpyField>::DESCR $(, <$ty as NpyField>::DESCR)*]
+            }
+
+            /// Appends sample `i` as one `.npy` record.
+            #[inline]
+            pub(crate) fn write_npy_record(&self, i: usize, out: &mut Vec<u8>) {
+                self.columns.$first[i].write_le(out);
+                $(self.columns.$name[i].write_le(out);)*
+            }
+
             #[doc = concat!("Column `", stringify!($first), "`: ", $fdoc)]
             pub fn $first(&self) -> &[$fty] {
                 &self.columns.$first
