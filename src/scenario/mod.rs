@@ -77,7 +77,7 @@ use parse::{schema_error, syntax_error};
 /// sample_hz = 20000.0
 /// rtol = 1e-6
 /// atol = 1e-12                  # optional
-/// integrator = "dopri5"         # or "dop853", "rk4"
+/// integrator = "dopri5"         # or "dop853", "rk4", "ark43"
 /// rk4_step = 1e-6               # [s], optional, used by "rk4"
 /// ```
 ///
@@ -326,6 +326,7 @@ impl Scenario {
             IntegratorName::Rk4 => Method::Rk4 {
                 step: r.rk4_step.unwrap_or(1e-6),
             },
+            IntegratorName::Ark43 => Method::Ark43,
         };
         Ok(Simulation::new(r.t_end)
             .sample_rate(r.sample_hz)
