@@ -143,7 +143,7 @@ pub enum IntegratorName {
     Dop853,
     /// Classical RK4 at a fixed step (`run.rk4_step`).
     Rk4,
-    /// The additive (IMEX) ARK4(3)6L[2]SA, implicit in the pair's linear part.
+    /// The additive (IMEX) ARK4(3)6L\[2\]SA, implicit in the pair's linear part.
     Ark43,
 }
 
