@@ -6,6 +6,7 @@ mod conformance;
 mod edge_cases;
 mod events;
 mod hostile;
+mod imex;
 mod reference;
 mod stop_times;
 mod support;

@@ -6,6 +6,7 @@ mod accuracy;
 mod bad_input;
 mod from_teeth;
 mod hostile;
+mod imex;
 mod inputs;
 mod limits;
 mod modes;
