@@ -1,11 +1,12 @@
 //! The potential-energy (PE) mesh stiffness, computed once from the teeth into a periodic
 //! table per mesh cycle.
 
+use super::rectangular::zone_jump_angles;
 use super::tooth::{ToothProfile, hertzian_stiffness};
 use super::{MeshStiffness, stiffness_problem};
 use crate::error::{Error, Result};
 use crate::geometry::{Flank, GearBlank, GearGeometry, Material};
-use crate::numerics::{cycle_phase, cycle_phase_inv};
+use crate::numerics::cycle_phase_inv;
 
 /// Default number of table points in each contact zone of the mesh cycle.
 pub const DEFAULT_ZONE_POINTS: usize = 65;
@@ -270,17 +271,7 @@ impl MeshStiffness for PotentialEnergyStiffness {
     /// As the rectangular model: drive `0` and `(sigma - 1) theta_m`; coast `phi_c` and
     /// `phi_c - (sigma - 1) theta_m`, reduced into `[0, theta_m)`; ascending.
     fn jump_angles(&self, flank: Flank) -> Vec<f64> {
-        let tm = self.geometry.mesh_angle();
-        let dz = self.geometry.double_contact_angle();
-        let mut angles = match flank {
-            Flank::Drive => vec![0.0, dz],
-            Flank::Coast => {
-                let pc = self.geometry.coast_phase();
-                vec![cycle_phase(pc, tm), cycle_phase(pc - dz, tm)]
-            }
-        };
-        angles.sort_by(f64::total_cmp);
-        angles
+        zone_jump_angles(&self.geometry, flank)
     }
 
     fn geometry(&self) -> Option<&GearGeometry> {

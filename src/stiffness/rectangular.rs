@@ -132,20 +132,28 @@ impl MeshStiffness for RectangularStiffness {
     /// Drive: `0` and `(sigma - 1) theta_m`; coast: `phi_c` and `phi_c - (sigma - 1)
     /// theta_m`, reduced into `[0, theta_m)`; ascending.
     fn jump_angles(&self, flank: Flank) -> Vec<f64> {
-        let tm = self.geometry.mesh_angle();
-        let dz = self.geometry.double_contact_angle();
-        let mut angles = match flank {
-            Flank::Drive => vec![0.0, dz],
-            Flank::Coast => {
-                let pc = self.geometry.coast_phase();
-                vec![cycle_phase(pc, tm), cycle_phase(pc - dz, tm)]
-            }
-        };
-        angles.sort_by(f64::total_cmp);
-        angles
+        zone_jump_angles(&self.geometry, flank)
     }
 
     fn geometry(&self) -> Option<&GearGeometry> {
         Some(&self.geometry)
     }
+}
+
+/// The pinion angles in `[0, theta_m)` where a flank's number of tooth pairs in contact
+/// changes, ascending: drive `0` and `(sigma - 1) theta_m`; coast `phi_c` and
+/// `phi_c - (sigma - 1) theta_m` (`docs/theory.md` section 2). Shared by every model whose
+/// stiffness jumps where a tooth pair enters or leaves.
+pub(crate) fn zone_jump_angles(geometry: &GearGeometry, flank: Flank) -> Vec<f64> {
+    let tm = geometry.mesh_angle();
+    let dz = geometry.double_contact_angle();
+    let mut angles = match flank {
+        Flank::Drive => vec![0.0, dz],
+        Flank::Coast => {
+            let pc = geometry.coast_phase();
+            vec![cycle_phase(pc, tm), cycle_phase(pc - dz, tm)]
+        }
+    };
+    angles.sort_by(f64::total_cmp);
+    angles
 }
