@@ -7,6 +7,7 @@ processes), which reduces its response to rattle metrics and sends back only tho
 map is drawn as an image with the closed-form threshold A_crit(f_e) over it: below the
 line the drive flank stays loaded and nothing hits.
 
+    pip install './python[dask,plot]'                    # dask[distributed], matplotlib
     python python/examples/rattle_map_dask.py            # needs dask[distributed]
     python python/examples/rattle_map_dask.py --scheduler tcp://host:8786   # a real cluster
 
