@@ -3,6 +3,7 @@
 //! takes. [`Simulation`](crate::pair::Simulation) refuses a run that cannot fit its step
 //! or memory budget up front, instead of failing after minutes or aborting on allocation.
 
+use super::builder::{C_NAMES, K_NAMES};
 use crate::error::{Error, IntegrationError, Result};
 use crate::pair::{GearPair, PinionDrive};
 
@@ -53,18 +54,6 @@ fn rate_of(
     }
 }
 
-const K_NAMES: [&str; 4] = [
-    "bearing_stiffness.pinion_x",
-    "bearing_stiffness.gear_x",
-    "bearing_stiffness.pinion_y",
-    "bearing_stiffness.gear_y",
-];
-const C_NAMES: [&str; 4] = [
-    "bearing_damping.pinion_x",
-    "bearing_damping.gear_x",
-    "bearing_damping.pinion_y",
-    "bearing_damping.gear_y",
-];
 const MASS_NAMES: [&str; 2] = ["pinion_mass", "gear_mass"];
 const MASS_DEFAULTS: [f64; 2] = [0.96, 2.88];
 

@@ -90,7 +90,7 @@ impl GearPair {
 }
 
 /// Error names of the bearing stiffnesses, in the builder's order `[x_p, x_g, y_p, y_g]`.
-const K_NAMES: [&str; 4] = [
+pub(super) const K_NAMES: [&str; 4] = [
     "bearing_stiffness.pinion_x",
     "bearing_stiffness.gear_x",
     "bearing_stiffness.pinion_y",
@@ -98,7 +98,7 @@ const K_NAMES: [&str; 4] = [
 ];
 
 /// Error names of the bearing dampings, in the same order.
-const C_NAMES: [&str; 4] = [
+pub(super) const C_NAMES: [&str; 4] = [
     "bearing_damping.pinion_x",
     "bearing_damping.gear_x",
     "bearing_damping.pinion_y",

@@ -67,17 +67,7 @@ impl Response {
     /// # Errors
     /// [`Error::Io`](crate::error::Error::Io) if the file cannot be written.
     pub fn write_npy(&self, path: impl AsRef<std::path::Path>) -> crate::error::Result<()> {
-        let path = path.as_ref();
-        let io = |source| crate::error::Error::Io {
-            path: path.to_path_buf(),
-            source,
-        };
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(io)?;
-        }
-        let file = std::fs::File::create(path).map_err(io)?;
-        self.write_npy_to(std::io::BufWriter::with_capacity(1 << 16, file))
-            .map_err(io)
+        super::response::write_file(path.as_ref(), |w| self.write_npy_to(w))
     }
 
     /// Writes the `.npy` of [`Response::write_npy`] to any writer.

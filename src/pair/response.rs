@@ -500,17 +500,7 @@ impl Response {
     /// [`Error::Io`](crate::error::Error::Io) if the file cannot be written.
     #[cfg(feature = "csv")]
     pub fn write_csv(&self, path: impl AsRef<std::path::Path>) -> crate::error::Result<()> {
-        let path = path.as_ref();
-        let io = |source| crate::error::Error::Io {
-            path: path.to_path_buf(),
-            source,
-        };
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(io)?;
-        }
-        let file = std::fs::File::create(path).map_err(io)?;
-        self.write_csv_to(std::io::BufWriter::with_capacity(1 << 16, file))
-            .map_err(io)
+        write_file(path.as_ref(), |w| self.write_csv_to(w))
     }
 
     /// Writes the CSV of [`Response::write_csv`] to any writer.
@@ -536,6 +526,23 @@ impl Response {
         }
         w.flush()
     }
+}
+
+/// Creates `path` (and its directory) and hands a buffered writer of it to `write`; an I/O
+/// failure is an [`Error::Io`](crate::error::Error::Io) naming the file.
+pub(super) fn write_file(
+    path: &std::path::Path,
+    write: impl FnOnce(std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> crate::error::Result<()> {
+    let io = |source| crate::error::Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let file = std::fs::File::create(path).map_err(io)?;
+    write(std::io::BufWriter::with_capacity(1 << 16, file)).map_err(io)
 }
 
 #[cfg(test)]
