@@ -4,23 +4,17 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{DMatrix, Matrix6, SymmetricEigen, Vector6};
+use nalgebra::{Matrix6, Vector6};
 
 use super::model::GearPair;
 use crate::contact::ContactLaw;
 use crate::error::{Error, Result};
 use crate::geometry::Flank;
+use crate::numerics::diagonal_mass_modes;
 use crate::pair::{ContactState, PinionDrive, coord};
 use crate::stiffness::{MeshStiffness, stiffness_problem};
 
-/// Eigenvalues of `M^(-1/2) K M^(-1/2)` at most this fraction of the largest are rigid-body
-/// modes, reported with frequency 0: the eigensolver resolves an eigenvalue only to about
-/// `1e-15` of the largest, so a smaller one is round-off (frequencies below `1e-6` of the
-/// highest).
-const RIGID_BODY_TOLERANCE: f64 = 1e-12;
-
-/// Iteration budget of the symmetric eigensolver (a 6 x 6 matrix takes about a dozen).
-pub(super) const EIGEN_ITERATIONS: usize = 10_000;
+pub(super) use crate::numerics::EIGEN_ITERATIONS;
 
 /// Where the flanks' mesh stiffness `K` comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -300,49 +294,26 @@ impl LinearizedPair {
     /// (not expected for the finite matrices [`GearPair::linearize`] produces).
     pub fn modes(&self) -> Result<Modes> {
         let free = &self.free;
-        let n = free.len();
-        let root_mass: Vec<f64> = free.iter().map(|&i| self.mass[(i, i)].sqrt()).collect();
-        let a = DMatrix::from_fn(n, n, |r, c| {
-            self.stiffness[(free[r], free[c])] / (root_mass[r] * root_mass[c])
-        });
-        let eigen = SymmetricEigen::try_new(a, f64::EPSILON, EIGEN_ITERATIONS).ok_or_else(|| {
-            Error::invalid(
-                "stiffness",
-                self.stiffness.amax(),
-                format!("the symmetric eigensolver did not converge in {EIGEN_ITERATIONS} iterations"),
-            )
-        })?;
-        let largest = eigen.eigenvalues.iter().fold(0.0_f64, |m, &l| m.max(l));
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-        let modes = order
-            .into_iter()
-            .map(|i| {
-                let lambda = eigen.eigenvalues[i];
-                let omega = if lambda > RIGID_BODY_TOLERANCE * largest {
-                    lambda.sqrt()
-                } else {
-                    0.0
-                };
-                let psi = eigen.eigenvectors.column(i);
-                let lead = psi
-                    .iter()
-                    .fold(0.0_f64, |m, &p| if p.abs() > m.abs() { p } else { m });
-                let sign = if lead < 0.0 { -1.0 } else { 1.0 };
-                let mut shape = Vector6::zeros();
-                for (r, &j) in free.iter().enumerate() {
-                    shape[j] = sign * psi[r] / root_mass[r];
-                }
-                let modal_damping = (shape.transpose() * self.damping * shape)[(0, 0)];
-                Mode {
-                    frequency: omega / (2.0 * PI),
-                    angular_frequency: omega,
-                    damping_ratio: (omega > 0.0).then(|| modal_damping / (2.0 * omega)),
-                    modal_damping,
-                    shape,
-                }
-            })
-            .collect();
+        let modes = diagonal_mass_modes(
+            6,
+            free,
+            |i| self.mass[(i, i)],
+            |i, j| self.stiffness[(i, j)],
+            self.stiffness.amax(),
+        )?
+        .into_iter()
+        .map(|(omega, shape)| {
+            let shape = Vector6::from_iterator(shape.iter().copied());
+            let modal_damping = (shape.transpose() * self.damping * shape)[(0, 0)];
+            Mode {
+                frequency: omega / (2.0 * PI),
+                angular_frequency: omega,
+                damping_ratio: (omega > 0.0).then(|| modal_damping / (2.0 * omega)),
+                modal_damping,
+                shape,
+            }
+        })
+        .collect();
         Ok(Modes {
             modes,
             free_coordinates: free.clone(),

@@ -4,16 +4,13 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use nalgebra::{DMatrix, DVector};
 
 use super::model::GearTrain;
 use crate::error::{Error, Result};
 use crate::geometry::Flank;
+use crate::numerics::diagonal_mass_modes;
 use crate::pair::{Linearization, PinionDrive};
-
-/// Eigenvalues at most this fraction of the largest are rigid-body modes (frequency 0), as
-/// for the pair.
-const RIGID_BODY_TOLERANCE: f64 = 1e-12;
 
 /// The train linearised about one contact state per mesh: `M q'' + C q' + K q = 0` on the
 /// perturbation of `q = [theta_r for every rotor, X_l, Y_l for every laterally free
@@ -71,50 +68,24 @@ impl LinearizedTrain {
     /// # Errors
     /// [`Error::InvalidParameter`] naming `stiffness` if the eigensolver does not converge.
     pub fn modes(&self) -> Result<TrainModes> {
-        let free = &self.free;
-        let n = free.len();
-        let root: Vec<f64> = free.iter().map(|&i| self.mass[(i, i)].sqrt()).collect();
-        let a = DMatrix::from_fn(n, n, |r, c| {
-            self.stiffness[(free[r], free[c])] / (root[r] * root[c])
-        });
-        let eigen = SymmetricEigen::try_new(a, f64::EPSILON, 10_000).ok_or_else(|| {
-            Error::invalid(
-                "stiffness",
-                self.stiffness.amax(),
-                "the symmetric eigensolver did not converge",
-            )
-        })?;
-        let largest = eigen.eigenvalues.iter().fold(0.0_f64, |m, &l| m.max(l));
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-        let dim = self.mass.nrows();
-        let modes = order
-            .into_iter()
-            .map(|i| {
-                let lambda = eigen.eigenvalues[i];
-                let omega = if lambda > RIGID_BODY_TOLERANCE * largest {
-                    lambda.sqrt()
-                } else {
-                    0.0
-                };
-                let psi = eigen.eigenvectors.column(i);
-                let lead = psi
-                    .iter()
-                    .fold(0.0_f64, |m, &p| if p.abs() > m.abs() { p } else { m });
-                let sign = if lead < 0.0 { -1.0 } else { 1.0 };
-                let mut shape = DVector::zeros(dim);
-                for (r, &j) in free.iter().enumerate() {
-                    shape[j] = sign * psi[r] / root[r];
-                }
-                let modal = (shape.transpose() * &self.damping * &shape)[(0, 0)];
-                TrainMode {
-                    frequency: omega / (2.0 * PI),
-                    angular_frequency: omega,
-                    damping_ratio: (omega > 0.0).then(|| modal / (2.0 * omega)),
-                    shape,
-                }
-            })
-            .collect();
+        let modes = diagonal_mass_modes(
+            self.mass.nrows(),
+            &self.free,
+            |i| self.mass[(i, i)],
+            |i, j| self.stiffness[(i, j)],
+            self.stiffness.amax(),
+        )?
+        .into_iter()
+        .map(|(omega, shape)| {
+            let modal = (shape.transpose() * &self.damping * &shape)[(0, 0)];
+            TrainMode {
+                frequency: omega / (2.0 * PI),
+                angular_frequency: omega,
+                damping_ratio: (omega > 0.0).then(|| modal / (2.0 * omega)),
+                shape,
+            }
+        })
+        .collect();
         Ok(TrainModes { modes })
     }
 }
