@@ -105,8 +105,8 @@ pub use pair::{
 pub use scenario::Scenario;
 pub use stiffness::{
     BODY_FIT_ANGLE, BODY_FIT_RATIO, DEFAULT_ZONE_POINTS, ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS,
-    Iso6336Stiffness, PotentialEnergyStiffness, ReliefShape, StaticTransmissionError, TipRelief,
-    ToothCompliance, ToothProfile, hertzian_stiffness, q_prime,
+    Iso6336Stiffness, MAX_ZONE_POINTS, PotentialEnergyStiffness, ReliefShape,
+    StaticTransmissionError, TipRelief, ToothCompliance, ToothProfile, hertzian_stiffness, q_prime,
 };
 pub use stiffness::{
     ConstantStiffness, MeshStiffness, RectangularStiffness, StiffnessModel, TabulatedStiffness,

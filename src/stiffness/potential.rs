@@ -7,51 +7,123 @@ use super::{MeshStiffness, stiffness_problem};
 use crate::error::{Error, Result};
 use crate::geometry::{Flank, GearBlank, GearGeometry, Material};
 use crate::numerics::cycle_phase_inv;
+use std::f64::consts::PI;
 
 /// Default number of table points in each contact zone of the mesh cycle.
-pub const DEFAULT_ZONE_POINTS: usize = 65;
+pub const DEFAULT_ZONE_POINTS: usize = 10;
 
-/// One mesh cycle sampled uniformly in each zone: the double-tooth zone `[0, dz]` and the
-/// single-tooth zone `[dz, theta_m]`, so that the jump where a pair leaves is exact.
+/// Largest number of table points per contact zone: beyond it the zone polynomial's
+/// monomial coefficients grow (as `2^points`) until rounding, not interpolation, limits
+/// the accuracy; 20 points already reach `1e-13` relative.
+pub const MAX_ZONE_POINTS: usize = 24;
+
+/// One mesh cycle as one polynomial per contact zone: the double-tooth zone `[0, dz]` and
+/// the single-tooth zone `[dz, theta_m]`, so that the jump where a pair leaves is exact and
+/// the curve is smooth inside each zone (no interpolation kinks for the integrator's error
+/// estimate to trip on).
 #[derive(Debug, Clone, PartialEq)]
 struct ZonedTable {
     period: f64,
     inv_period: f64,
     split: f64,
-    double: Vec<f64>,
-    single: Vec<f64>,
-    inv_h_double: f64,
-    inv_h_single: f64,
+    double: ZonePolynomial,
+    single: ZonePolynomial,
 }
 
 impl ZonedTable {
-    fn new(period: f64, split: f64, n: usize, mut f: impl FnMut(f64, bool) -> f64) -> Self {
-        let hd = split / (n - 1) as f64;
-        let hs = (period - split) / (n - 1) as f64;
-        let double = (0..n).map(|i| f(i as f64 * hd, true)).collect();
-        let single = (0..n).map(|i| f(split + i as f64 * hs, false)).collect();
-        ZonedTable {
-            period,
-            inv_period: 1.0 / period,
-            split,
-            double,
-            single,
-            inv_h_double: 1.0 / hd,
-            inv_h_single: 1.0 / hs,
-        }
-    }
-
     #[inline]
     fn eval(&self, angle: f64) -> f64 {
         let r = cycle_phase_inv(angle, self.period, self.inv_period);
-        let (values, t) = if r < self.split {
-            (&self.double, r * self.inv_h_double)
+        if r < self.split {
+            self.double.eval(r)
         } else {
-            (&self.single, (r - self.split) * self.inv_h_single)
-        };
-        let i = (t as usize).min(values.len() - 2);
-        let f = t - i as f64;
-        values[i] + (values[i + 1] - values[i]) * f
+            self.single.eval(r)
+        }
+    }
+}
+
+/// The Chebyshev-Lobatto points `(a + b) / 2 + (b - a) / 2 cos(pi j / (n - 1))`,
+/// `j = 0..n`, of `[a, b]` (from `b` down to `a`), `n >= 2`.
+fn lobatto_points(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
+    let (mid, half, deg) = ((a + b) / 2.0, (b - a) / 2.0, (n - 1) as f64);
+    (0..n).map(move |j| mid + half * (PI * j as f64 / deg).cos())
+}
+
+/// One contact zone's curve: the polynomial of degree `n - 1` through its values at the
+/// zone's `n` Chebyshev-Lobatto points, in `t = (r - start) scale - 1` (so `t` runs over
+/// `[-1, 1]`), held as monomial coefficients (ascending powers) for Horner's rule.
+#[derive(Debug, Clone, PartialEq)]
+struct ZonePolynomial {
+    start: f64,
+    scale: f64,
+    points: usize,
+    coefficients: Box<[f64]>,
+}
+
+impl ZonePolynomial {
+    /// The interpolant over `[start, end]` of `values` at [`lobatto_points`]`(start, end,
+    /// values.len())`.
+    fn new(start: f64, end: f64, values: &[f64]) -> Self {
+        let n = values.len();
+        let deg = (n - 1) as f64;
+        let edge = |j: usize| if j == 0 || j == n - 1 { 0.5 } else { 1.0 };
+        // Chebyshev coefficients of the interpolant (a discrete cosine transform).
+        let chebyshev = (0..n).map(|k| {
+            let sum: f64 = (0..n)
+                .map(|j| edge(j) * values[j] * (PI * (j * k) as f64 / deg).cos())
+                .sum();
+            2.0 * edge(k) * sum / deg
+        });
+        // Their monomial form: T_0 = 1, T_1 = t, T_{k+1} = 2 t T_k - T_{k-1}.
+        let mut basis = vec![vec![0.0; n]; n];
+        basis[0][0] = 1.0;
+        basis[1][1] = 1.0;
+        for k in 2..n {
+            for i in 0..n {
+                let up = if i > 0 {
+                    2.0 * basis[k - 1][i - 1]
+                } else {
+                    0.0
+                };
+                basis[k][i] = up - basis[k - 2][i];
+            }
+        }
+        let mut coefficients = vec![0.0; n];
+        for (c, t_k) in chebyshev.zip(&basis) {
+            for (a, &p) in coefficients.iter_mut().zip(t_k) {
+                *a += c * p;
+            }
+        }
+        if n % 2 == 1 {
+            coefficients.push(0.0);
+        }
+        ZonePolynomial {
+            start,
+            scale: 2.0 / (end - start),
+            points: n,
+            coefficients: coefficients.into_boxed_slice(),
+        }
+    }
+
+    /// `p(t)` as `E(t^2) + t O(t^2)`: two independent Horner chains of half the length,
+    /// so the latency is about half of plain Horner's (the coefficients are padded to an
+    /// even count).
+    #[inline]
+    fn eval(&self, r: f64) -> f64 {
+        let t = (r - self.start) * self.scale - 1.0;
+        let t2 = t * t;
+        let (mut even, mut odd) = (0.0, 0.0);
+        for pair in self.coefficients.chunks_exact(2).rev() {
+            even = even * t2 + pair[0];
+            odd = odd * t2 + pair[1];
+        }
+        even + t * odd
+    }
+
+    /// The mean over the zone, `(1 / 2) integral_{-1}^{1} p(t) dt`, exact.
+    fn mean(&self) -> f64 {
+        let even = self.coefficients.iter().enumerate().step_by(2);
+        even.map(|(k, &a)| a / (k + 1) as f64).sum()
     }
 }
 
@@ -66,8 +138,9 @@ impl ZonedTable {
 /// [`GearGeometry::flank_angle`]) has pairs at `s_a + (theta_f mod theta_m) R_pb + k
 /// lambda` (as [`GearGeometry::contact_pairs`]), so the coast flank is the drive curve
 /// placed by the coast phase `phi_c`. The mesh curve is computed once, at
-/// construction, into a table uniform in each contact zone (`points` per zone), read by
-/// linear interpolation on the hot path; it jumps where a pair enters (phase 0) and
+/// construction, into one polynomial per contact zone, interpolating the curve at the
+/// zone's `points` Chebyshev-Lobatto points and read by Horner's rule on the hot path
+/// (no search, no interpolation kinks inside a zone); it jumps where a pair enters (phase 0) and
 /// leaves (phase `(sigma - 1) theta_m`), and [`MeshStiffness::jump_angles`] says where.
 ///
 /// # Examples
@@ -117,24 +190,27 @@ impl PotentialEnergyStiffness {
     }
 
     /// As [`PotentialEnergyStiffness::new`] with `points` table points per contact zone
-    /// (at least 2). The linear interpolation error falls as `points^-2`; 65 points keep
-    /// it below `2e-5` relative for the paper's gears (tested), 17 below `3e-4`.
+    /// (2 to [`MAX_ZONE_POINTS`]): the curve in each zone is the polynomial of degree
+    /// `points - 1` through its values at the zone's Chebyshev-Lobatto points. The curve
+    /// is analytic inside a zone, so the error falls geometrically with `points`: for the
+    /// paper's gears 8 points keep it below `1e-6` relative, the default 10 below `5e-8`
+    /// and 14 below `1e-9` (tested; `docs/theory.md`, section 10).
     ///
     /// # Errors
     ///
     /// As [`PotentialEnergyStiffness::new`]; [`Error::InvalidParameter`] named `points`
-    /// when fewer than 2.
+    /// when not in `2..=MAX_ZONE_POINTS`.
     pub fn with_points(
         geometry: &GearGeometry,
         blanks: [GearBlank; 2],
         materials: [Material; 2],
         points: usize,
     ) -> Result<Self> {
-        if points < 2 {
+        if !(2..=MAX_ZONE_POINTS).contains(&points) {
             return Err(Error::invalid(
                 "points",
                 points as f64,
-                "expected at least 2 table points per contact zone",
+                "expected 2 to 24 table points per contact zone",
             ));
         }
         let (m, a, ha) = (
@@ -169,31 +245,23 @@ impl PotentialEnergyStiffness {
         }
         let width = blanks[0].face_width().min(blanks[1].face_width());
         let hertz = hertzian_stiffness(width, &materials[0], &materials[1]);
-        let mut model = PotentialEnergyStiffness {
-            geometry: geometry.clone(),
-            teeth: Box::new([pinion, gear]),
-            hertz,
-            table: ZonedTable::new(1.0, 0.5, 2, |_, _| 0.0),
-        };
+        let teeth = Box::new([pinion, gear]);
         let (rpb, lambda) = (geometry.pinion_base_radius(), geometry.base_pitch());
-        let table = ZonedTable::new(
-            geometry.mesh_angle(),
-            geometry.double_contact_angle(),
-            points,
-            |r, double| {
-                let s = sa + r * rpb;
-                let older = if double {
-                    model.single_pair(s + lambda)
-                } else {
-                    0.0
-                };
-                model.single_pair(s) + older
-            },
-        );
-        if let Some(&bad) = table
-            .double
+        let (tm, dz) = (geometry.mesh_angle(), geometry.double_contact_angle());
+        let mesh = |r: f64, double: bool| {
+            let s = sa + r * rpb;
+            let pair = |s| pair_stiffness(geometry, &teeth, hertz, s);
+            pair(s) + if double { pair(s + lambda) } else { 0.0 }
+        };
+        let double: Vec<f64> = lobatto_points(0.0, dz, points)
+            .map(|r| mesh(r, true))
+            .collect();
+        let single: Vec<f64> = lobatto_points(dz, tm, points)
+            .map(|r| mesh(r, false))
+            .collect();
+        if let Some(&bad) = double
             .iter()
-            .chain(&table.single)
+            .chain(&single)
             .find(|&&v| stiffness_problem(v).is_some())
         {
             return Err(Error::invalid(
@@ -202,19 +270,25 @@ impl PotentialEnergyStiffness {
                 "the computed mesh stiffness is not a positive, finite value below 1e15 N/m",
             ));
         }
-        model.table = table;
-        Ok(model)
+        let table = ZonedTable {
+            period: tm,
+            inv_period: 1.0 / tm,
+            split: dz,
+            double: ZonePolynomial::new(0.0, dz, &double),
+            single: ZonePolynomial::new(dz, tm, &single),
+        };
+        Ok(PotentialEnergyStiffness {
+            geometry: geometry.clone(),
+            teeth,
+            hertz,
+            table,
+        })
     }
 
     /// Stiffness [N/m] of one tooth pair in contact at `s` \[m\] from the pinion's
     /// tangency point T1, computed from the integrals (not the table).
     pub fn single_pair(&self, s: f64) -> f64 {
-        let g = &self.geometry;
-        let ap = (s / g.pinion_base_radius()).atan();
-        let ag = ((g.line_of_action_length() - s) / g.gear_base_radius()).atan();
-        1.0 / (1.0 / self.hertz
-            + self.teeth[0].compliance(ap).total()
-            + self.teeth[1].compliance(ag).total())
+        pair_stiffness(&self.geometry, &self.teeth, self.hertz, s)
     }
 
     /// The mesh stiffness [N/m] at a flank phase angle `theta_f` \[rad\], summed from
@@ -239,19 +313,15 @@ impl PotentialEnergyStiffness {
         self.hertz
     }
 
-    /// Number of table points per contact zone.
+    /// Number of table points (interpolation points) per contact zone.
     pub fn points(&self) -> usize {
-        self.table.double.len()
+        self.table.double.points
     }
 
     /// Means of the tabulated curve over the double- and the single-tooth zone and over
-    /// the whole cycle [N/m] (trapezoidal rule on the table).
+    /// the whole cycle [N/m] (exact integrals of the zone polynomials).
     pub fn means(&self) -> (f64, f64, f64) {
-        let avg = |v: &[f64]| {
-            let n = v.len() - 1;
-            (v[1..n].iter().sum::<f64>() + 0.5 * (v[0] + v[n])) / n as f64
-        };
-        let (d, s) = (avg(&self.table.double), avg(&self.table.single));
+        let (d, s) = (self.table.double.mean(), self.table.single.mean());
         let sigma = self.geometry.contact_ratio();
         (d, s, d * (sigma - 1.0) + s * (2.0 - sigma))
     }
@@ -277,4 +347,12 @@ impl MeshStiffness for PotentialEnergyStiffness {
     fn geometry(&self) -> Option<&GearGeometry> {
         Some(&self.geometry)
     }
+}
+
+/// Stiffness [N/m] of one tooth pair of `teeth` (`[pinion, gear]`) in contact at `s` \[m\]
+/// from the pinion's tangency point T1: Hertz and both teeth in series.
+fn pair_stiffness(g: &GearGeometry, teeth: &[ToothProfile; 2], hertz: f64, s: f64) -> f64 {
+    let ap = (s / g.pinion_base_radius()).atan();
+    let ag = ((g.line_of_action_length() - s) / g.gear_base_radius()).atan();
+    1.0 / (1.0 / hertz + teeth[0].compliance(ap).total() + teeth[1].compliance(ag).total())
 }

@@ -4,8 +4,8 @@
 
 use approx::assert_relative_eq;
 use geardyn::{
-    Flank, GearBlank, GearGeometry, Material, MeshStiffness, PotentialEnergyStiffness,
-    ToothProfile, hertzian_stiffness,
+    DEFAULT_ZONE_POINTS, Flank, GearBlank, GearGeometry, MAX_ZONE_POINTS, Material, MeshStiffness,
+    PotentialEnergyStiffness, ToothProfile, hertzian_stiffness,
 };
 
 /// ROSS's fixture: 62 teeth, module 2 mm, 20 degrees, 20 mm wide, 35 mm bore, E = 206 GPa,
@@ -298,14 +298,15 @@ fn coast_curve_is_the_drive_curve_shifted_by_the_coast_phase() {
     coast_is_drive_shifted(&other, blanks);
 }
 
-/// Linear interpolation in a table uniform per zone: the error falls as `points^-2`.
-/// Stated accuracy (`PotentialEnergyStiffness::with_points`): 65 points per zone below
-/// `2e-5` relative, 17 below `3e-4`, for the paper's gears.
+/// One interpolating polynomial per zone at its Chebyshev-Lobatto points: the error falls
+/// geometrically with the points. Stated accuracy (`PotentialEnergyStiffness::with_points`),
+/// for the paper's gears: 8 points per zone below `1e-6` relative, the default 10 below
+/// `5e-8`, 14 below `1e-9`; and 4 points are not enough for `1e-5` (the bound bites).
 #[test]
 fn table_accuracy_against_the_integrals() {
     let g = GearGeometry::table1();
     let (tm, dz) = (g.mesh_angle(), g.double_contact_angle());
-    for (points, bound) in [(17, 3e-4), (65, 2e-5)] {
+    let worst_error = |points: usize| {
         let k = PotentialEnergyStiffness::with_points(
             &g,
             paper_blanks(),
@@ -313,7 +314,7 @@ fn table_accuracy_against_the_integrals() {
             points,
         )
         .unwrap();
-        let worst = (0..1000)
+        (0..1000)
             .map(|i| {
                 let theta = (f64::from(i) + 0.5) / 1000.0 * tm;
                 if (theta - dz).abs() < 1e-6 {
@@ -321,11 +322,28 @@ fn table_accuracy_against_the_integrals() {
                 }
                 (k.stiffness(Flank::Drive, theta) / k.mesh_exact(theta) - 1.0).abs()
             })
-            .fold(0.0, f64::max);
+            .fold(0.0, f64::max)
+    };
+    for (points, bound) in [(8, 1e-6), (DEFAULT_ZONE_POINTS, 5e-8), (14, 1e-9)] {
+        let worst = worst_error(points);
         assert!(
             worst < bound,
             "{points} points: worst relative error {worst}"
         );
+    }
+    assert!(worst_error(4) > 1e-5);
+    assert_eq!(paper_pe().points(), DEFAULT_ZONE_POINTS);
+    for points in [1, MAX_ZONE_POINTS + 1] {
+        let e = PotentialEnergyStiffness::with_points(
+            &g,
+            paper_blanks(),
+            [Material::steel(); 2],
+            points,
+        );
+        assert!(matches!(
+            e,
+            Err(geardyn::Error::InvalidParameter { name: "points", .. })
+        ));
     }
 }
 
