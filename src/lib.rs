@@ -105,7 +105,7 @@ pub use pair::{
 pub use scenario::Scenario;
 pub use stiffness::{
     BODY_FIT_ANGLE, BODY_FIT_RATIO, DEFAULT_ZONE_POINTS, ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS,
-    Iso6336Stiffness, MAX_ZONE_POINTS, PotentialEnergyStiffness, ReliefShape,
+    Iso6336Stiffness, MAX_ZONE_POINTS, PairCompliance, PotentialEnergyStiffness, ReliefShape,
     StaticTransmissionError, TipRelief, ToothCompliance, ToothProfile, hertzian_stiffness, q_prime,
 };
 pub use stiffness::{

@@ -33,7 +33,9 @@ mod tooth;
 pub use constant::ConstantStiffness;
 pub use excitation::StaticTransmissionError;
 pub use iso6336::{ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS, Iso6336Stiffness, q_prime};
-pub use potential::{DEFAULT_ZONE_POINTS, MAX_ZONE_POINTS, PotentialEnergyStiffness};
+pub use potential::{
+    DEFAULT_ZONE_POINTS, MAX_ZONE_POINTS, PairCompliance, PotentialEnergyStiffness,
+};
 pub use rectangular::RectangularStiffness;
 pub use relief::{ReliefShape, TipRelief, pair_separation};
 pub use tabulated::TabulatedStiffness;

@@ -2,7 +2,7 @@
 //! table per mesh cycle.
 
 use super::rectangular::zone_jump_angles;
-use super::tooth::{ToothProfile, hertzian_stiffness};
+use super::tooth::{ToothCompliance, ToothProfile, hertzian_stiffness};
 use super::{MeshStiffness, stiffness_problem};
 use crate::error::{Error, Result};
 use crate::geometry::{Flank, GearBlank, GearGeometry, Material};
@@ -291,6 +291,13 @@ impl PotentialEnergyStiffness {
         pair_stiffness(&self.geometry, &self.teeth, self.hertz, s)
     }
 
+    /// The parts of [`PotentialEnergyStiffness::single_pair`]'s compliance at `s` \[m\]
+    /// from T1: Hertz and each tooth's bending, shear, axial and fillet-foundation
+    /// compliances [m/N].
+    pub fn pair_compliance(&self, s: f64) -> PairCompliance {
+        pair_compliance(&self.geometry, &self.teeth, self.hertz, s)
+    }
+
     /// The mesh stiffness [N/m] at a flank phase angle `theta_f` \[rad\], summed from
     /// [`PotentialEnergyStiffness::single_pair`] over the pairs in contact (not the table).
     pub fn mesh_exact(&self, flank_angle: f64) -> f64 {
@@ -352,7 +359,67 @@ impl MeshStiffness for PotentialEnergyStiffness {
 /// Stiffness [N/m] of one tooth pair of `teeth` (`[pinion, gear]`) in contact at `s` \[m\]
 /// from the pinion's tangency point T1: Hertz and both teeth in series.
 fn pair_stiffness(g: &GearGeometry, teeth: &[ToothProfile; 2], hertz: f64, s: f64) -> f64 {
+    pair_compliance(g, teeth, hertz, s).stiffness()
+}
+
+/// The compliance parts of one tooth pair of `teeth` (`[pinion, gear]`) in contact at `s`
+/// \[m\]: the pinion at pressure angle `atan(s / R_pb)`, the gear at `atan((L_T - s) / R_gb)`.
+fn pair_compliance(
+    g: &GearGeometry,
+    teeth: &[ToothProfile; 2],
+    hertz: f64,
+    s: f64,
+) -> PairCompliance {
     let ap = (s / g.pinion_base_radius()).atan();
     let ag = ((g.line_of_action_length() - s) / g.gear_base_radius()).atan();
-    1.0 / (1.0 / hertz + teeth[0].compliance(ap).total() + teeth[1].compliance(ag).total())
+    PairCompliance {
+        hertz: 1.0 / hertz,
+        pinion: teeth[0].compliance(ap),
+        gear: teeth[1].compliance(ag),
+    }
+}
+
+/// The compliances [m/N] of one tooth pair in contact, in series: the Hertzian contact and
+/// each tooth's bending, shear, axial and fillet-foundation parts, for a unit force along
+/// the line of action ([`PotentialEnergyStiffness::pair_compliance`]).
+///
+/// # Examples
+///
+/// ```
+/// use geardyn::{GearBlank, GearGeometry, Material, PotentialEnergyStiffness};
+///
+/// let g = GearGeometry::table1();
+/// let blank = GearBlank::new(0.0254, 0.020)?;
+/// let k = PotentialEnergyStiffness::new(&g, [blank; 2], [Material::steel(); 2])?;
+/// let s = 0.5 * (g.start_of_contact() + g.end_of_contact());
+/// let parts = k.pair_compliance(s);
+/// assert!((parts.stiffness() / k.single_pair(s) - 1.0).abs() < 1e-15);
+/// // a rigid body (no fillet-foundation term) is stiffer
+/// assert!(parts.rigid_body_stiffness() > parts.stiffness());
+/// # Ok::<(), geardyn::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairCompliance {
+    /// The Hertzian contact, `1 / k_h`.
+    pub hertz: f64,
+    /// The pinion's tooth.
+    pub pinion: ToothCompliance,
+    /// The gear's tooth.
+    pub gear: ToothCompliance,
+}
+
+impl PairCompliance {
+    /// The pair's stiffness [N/m]: the inverse of the sum of all parts.
+    pub fn stiffness(&self) -> f64 {
+        1.0 / (self.hertz + self.pinion.total() + self.gear.total())
+    }
+
+    /// The tooth-only stiffness [N/m] of the same pair on rigid gear bodies: the Hertzian
+    /// contact and both teeth's bending, shear and axial parts in series, without the
+    /// fillet-foundation parts (the model of Yang & Lin 1987 and Tian 2004, before Sainsot
+    /// et al. 2004 added the body).
+    pub fn rigid_body_stiffness(&self) -> f64 {
+        let tooth = |c: &ToothCompliance| c.bending + c.shear + c.axial;
+        1.0 / (self.hertz + tooth(&self.pinion) + tooth(&self.gear))
+    }
 }

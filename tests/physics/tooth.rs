@@ -270,6 +270,91 @@ fn single_pair_curve_is_continuous_and_mesh_jumps_where_the_contact_ratio_says()
     assert_eq!(k.jump_angles(Flank::Drive), vec![0.0, dz]);
 }
 
+/// The Hertz term alone, by hand: `k_h = pi b / (2 ((1 - nu_1^2) / E_1 + (1 - nu_2^2) /
+/// E_2))`. Steel on steel, 20 mm: `pi 206e9 0.02 / (4 0.91) = 3.5558686e9 N/m` (Yang &
+/// Lin's `pi E b / (4 (1 - nu^2))`); steel (`0.91 / 206e9 = 4.4174757e-12`) on aluminium
+/// (`E = 70 GPa`, `nu = 0.33`: `0.8911 / 70e9 = 1.273e-11`), 20 mm: `0.0628319 /
+/// 3.4295e-11 = 1.8321021e9 N/m`. In a pair the Hertz part is the same at every contact
+/// point, and what is left of the pair's compliance once the two teeth's parts (evaluated
+/// here at the pair's pressure angles) are taken off is exactly `1 / k_h`.
+#[test]
+fn hertz_term_alone_by_hand() {
+    let steel = Material::steel();
+    let aluminium = Material::new(70e9, 0.33, 2700.0).unwrap();
+    assert_relative_eq!(
+        hertzian_stiffness(0.020, &steel, &steel),
+        3.555_868_6e9,
+        max_relative = 1e-7
+    );
+    let kh = hertzian_stiffness(0.020, &steel, &aluminium);
+    assert_relative_eq!(kh, 1.832_102_1e9, max_relative = 1e-7);
+    assert_relative_eq!(kh, hertzian_stiffness(0.020, &aluminium, &steel));
+    let g = GearGeometry::table1();
+    let k = PotentialEnergyStiffness::new(&g, paper_blanks(), [steel, aluminium]).unwrap();
+    assert_relative_eq!(k.hertzian(), kh, max_relative = 1e-15);
+    let (sa, sd) = (g.start_of_contact(), g.end_of_contact());
+    for i in 0..=8 {
+        let s = sa + (sd - sa) * f64::from(i) / 8.0;
+        let ap = (s / g.pinion_base_radius()).atan();
+        let ag = ((g.line_of_action_length() - s) / g.gear_base_radius()).atan();
+        let teeth = k.pinion_tooth().compliance(ap).total() + k.gear_tooth().compliance(ag).total();
+        let hertz_alone = 1.0 / k.single_pair(s) - teeth;
+        assert_relative_eq!(hertz_alone, 1.0 / kh, max_relative = 1e-9);
+        assert_relative_eq!(k.pair_compliance(s).hertz, 1.0 / kh, max_relative = 1e-15);
+        assert!(k.single_pair(s) < 0.5 * kh);
+    }
+}
+
+/// A rigid body gives the tooth-only stiffness: without Sainsot's fillet-foundation terms
+/// the pair is Hertz and both teeth's bending, shear and axial parts in series, here summed
+/// from the teeth at the pair's pressure angles; the foundation part itself is Sainsot's
+/// closed form `cos^2(tau) / (E b) (L* u^2 + M* u + P* (1 + Q* tan^2 tau))`, `u = u_f /
+/// S_f`, evaluated by hand from the tooth's public constants.
+#[test]
+fn rigid_body_gives_the_tooth_only_stiffness() {
+    let k = paper_pe();
+    let g = GearGeometry::table1();
+    let (sa, sd) = (g.start_of_contact(), g.end_of_contact());
+    for i in 0..=8 {
+        let s = sa + (sd - sa) * f64::from(i) / 8.0;
+        let ap = (s / g.pinion_base_radius()).atan();
+        let ag = ((g.line_of_action_length() - s) / g.gear_base_radius()).atan();
+        let (cp, cg) = (
+            k.pinion_tooth().compliance(ap),
+            k.gear_tooth().compliance(ag),
+        );
+        let parts = k.pair_compliance(s);
+        assert_eq!((parts.pinion, parts.gear), (cp, cg));
+        let tooth_only = 1.0
+            / (1.0 / k.hertzian()
+                + cp.bending
+                + cp.shear
+                + cp.axial
+                + cg.bending
+                + cg.shear
+                + cg.axial);
+        assert_relative_eq!(
+            parts.rigid_body_stiffness(),
+            tooth_only,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(parts.stiffness(), k.single_pair(s), max_relative = 1e-14);
+        // pinned: the bodies take 49-60 % of the pair's compliance for these gears (the
+        // pinion's body fit extrapolates, theta_f = 0.149 rad), so a rigid body doubles it
+        let share = (cp.foundation + cg.foundation) * k.single_pair(s);
+        assert!((0.45..0.65).contains(&share), "body share {share}");
+        for (tooth, alpha, c) in [(k.pinion_tooth(), ap, cp), (k.gear_tooth(), ag, cg)] {
+            let tau = alpha.tan() - tooth.base_angle();
+            let y = tooth.base_radius() * (alpha.tan() * tau.sin() + tau.cos());
+            let u = (y - tooth.root_radius()) / (2.0 * tooth.root_radius() * tooth.root_angle());
+            let [l, m, p, q] = tooth.body_coefficients();
+            let by_hand = tau.cos().powi(2) / (206e9 * 0.020)
+                * (l * u * u + m * u + p * (1.0 + q * tau.tan().powi(2)));
+            assert_relative_eq!(c.foundation, by_hand, max_relative = 1e-12);
+        }
+    }
+}
+
 fn coast_is_drive_shifted(geometry: &GearGeometry, blanks: [GearBlank; 2]) {
     let k = PotentialEnergyStiffness::new(geometry, blanks, [Material::steel(); 2]).unwrap();
     let (tm, pc) = (geometry.mesh_angle(), geometry.coast_phase());
