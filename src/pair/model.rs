@@ -508,7 +508,8 @@ impl GearPair {
     }
 
     /// The mechanical energy of the state: kinetic, bearings and each flank's contact
-    /// potential (at the flank's current stiffness).
+    /// potential (at the flank's current stiffness, and at the gap the contact law sees:
+    /// less the static transmission error when one is set, `delta_f - s_f e_f`).
     ///
     /// # Panics
     /// If `y` is shorter than the state ([`OdeSystem::dim`]).
@@ -520,7 +521,10 @@ impl GearPair {
             * (0..4)
                 .map(|j| self.bearing_stiffness[j] * c.q[2 + j] * c.q[2 + j])
                 .sum::<f64>();
-        let gap = self.gaps(y);
+        let mut gap = self.gaps(y);
+        if let Some(te) = &self.transmission_error {
+            gap = te.adjust(c.q[0], c.qdot[0], gap, [0.0; 2]).0;
+        }
         let mut contact = [0.0; 2];
         for (f, &flank) in Flank::BOTH.iter().enumerate() {
             let k = self.stiffness.stiffness(flank, c.q[0]);

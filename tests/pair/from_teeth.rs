@@ -3,7 +3,7 @@
 
 use geardyn::{
     Flank, GearBlank, GearGeometry, GearPair, Material, MeshStiffness, PotentialEnergyStiffness,
-    Simulation, TabulatedStiffness,
+    Simulation, StaticTransmissionError, TabulatedStiffness,
 };
 
 fn paper_pe() -> PotentialEnergyStiffness {
@@ -204,4 +204,27 @@ fn scenario_with_tip_relief() {
         Err(geardyn::Error::Scenario { key, .. }) => assert_eq!(key, "modification.relief_extent"),
         other => panic!("expected a scenario error, got {other:?}"),
     }
+}
+
+/// With a static transmission error set, the contact energy is taken at the gap the
+/// contact law sees, `delta_d - e_d`: a pair with a constant `e = 2 um` on both flanks,
+/// its drive flank 5 um deep, stores what the same pair without the error stores 3 um deep.
+#[test]
+fn contact_energy_uses_the_gap_less_the_transmission_error() {
+    let g = GearGeometry::table1();
+    let e = 2e-6;
+    let te =
+        StaticTransmissionError::from_table(&g, vec![0.0, g.mesh_angle()], vec![e, e]).unwrap();
+    let shifted = GearPair::builder().transmission_error(te).build().unwrap();
+    let plain = GearPair::builder().build().unwrap();
+    let mut y = plain.initial_state();
+    y[0] = -(plain.half_backlash() + 5e-6);
+    let mut y_plain = y.clone();
+    y_plain[0] += e;
+    let (with_te, without) = (shifted.energy(0.0, &y), plain.energy(0.0, &y_plain));
+    assert!(with_te.contact[0] > 0.0);
+    assert_eq!(with_te.contact[1], 0.0);
+    approx::assert_relative_eq!(with_te.contact[0], without.contact[0], max_relative = 1e-12);
+    // and not the energy at the raw gap
+    assert!(plain.energy(0.0, &y).contact[0] > 2.0 * with_te.contact[0]);
 }
