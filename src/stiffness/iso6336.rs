@@ -1,6 +1,7 @@
-//! ISO 6336-1 (method B) single-tooth and mesh stiffness, as a rectangular mesh curve.
+//! ISO 6336-1 (method B) single-tooth and mesh stiffness, as a rectangular (or trapezoidal)
+//! mesh curve.
 
-use super::{MeshStiffness, RectangularStiffness, StiffnessModel};
+use super::{MeshStiffness, RectangularStiffness, StiffnessModel, TabulatedStiffness};
 use crate::error::{Error, Result};
 use crate::geometry::{Flank, GearBlank, GearGeometry, Material};
 
@@ -126,6 +127,48 @@ impl Iso6336Stiffness {
     /// The rectangular mesh curve (`K_s = c' b`, `K_d = 1.75 c' b`) [N/m].
     pub fn rectangular(&self) -> &RectangularStiffness {
         &self.rectangular
+    }
+
+    /// The same levels with trapezoidal transitions: each jump of the rectangle (a pair
+    /// entering at phase 0, one leaving at `(sigma - 1) theta_m`) becomes a linear ramp of
+    /// width `transition` \[rad of pinion angle\] centred on it, so the curve is
+    /// continuous, still `K_d` and `K_s` between the ramps, and keeps the cycle mean
+    /// `c_gamma_alpha b`. Each flank reads it at its own phase angle, so the coast flank
+    /// keeps the coast phase.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] named `transition` unless `0 < transition < min((sigma -
+    /// 1) theta_m, (2 - sigma) theta_m)` (a ramp must fit inside each zone).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use geardyn::{Flank, GearBlank, GearGeometry, Iso6336Stiffness, Material, MeshStiffness};
+    ///
+    /// let g = GearGeometry::table1();
+    /// let iso = Iso6336Stiffness::new(&g, [GearBlank::new(0.020, 0.016)?; 2], [Material::steel(); 2])?;
+    /// let trapezoid = iso.trapezoidal(0.1 * g.mesh_angle())?;
+    /// let (kd, ks) = (iso.rectangular().k_double(), iso.rectangular().k_single());
+    /// assert!((trapezoid.stiffness(Flank::Drive, 0.0) - 0.5 * (kd + ks)).abs() < 1e-3);
+    /// assert!(trapezoid.jump_angles(Flank::Drive).is_empty());
+    /// # Ok::<(), geardyn::Error>(())
+    /// ```
+    pub fn trapezoidal(&self, transition: f64) -> Result<TabulatedStiffness> {
+        let g = self.rectangular.geometry();
+        let (tm, dz) = (g.mesh_angle(), g.double_contact_angle());
+        let widest = dz.min(tm - dz);
+        if !(transition > 0.0 && transition < widest) {
+            return Err(Error::invalid(
+                "transition",
+                transition,
+                format!("expected a ramp width in (0, {widest}) rad, inside each contact zone"),
+            ));
+        }
+        let (kd, ks) = (self.rectangular.k_double(), self.rectangular.k_single());
+        let (h, mid) = (transition / 2.0, 0.5 * (kd + ks));
+        let angles = vec![0.0, h, dz - h, dz + h, tm - h, tm];
+        TabulatedStiffness::new(g, angles, vec![mid, kd, kd, ks, ks, mid])
     }
 }
 

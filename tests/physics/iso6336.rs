@@ -102,3 +102,65 @@ fn iso_coast_flank_is_placed_by_the_coast_phase() {
         );
     }
 }
+
+/// Trapezoidal transitions: the rectangle's levels between the ramps (and its values
+/// there, at both flanks' own phase angles), the mid-level at each jump, linear ramps, the
+/// cycle mean `c_gamma_alpha b` kept (midpoint rule over 100 000 samples), no jumps left;
+/// a ramp that does not fit a zone is a named error.
+#[test]
+fn trapezoidal_transitions_keep_the_levels_the_mean_and_the_coast_phase() {
+    let g = GearGeometry::table1();
+    let blank = GearBlank::new(0.020, 0.016).unwrap();
+    let iso = Iso6336Stiffness::new(&g, [blank; 2], [Material::steel(); 2]).unwrap();
+    let rect = iso.rectangular();
+    let (kd, ks) = (rect.k_double(), rect.k_single());
+    let (tm, dz, pc) = (g.mesh_angle(), g.double_contact_angle(), g.coast_phase());
+    let w = 0.1 * tm;
+    let k = iso.trapezoidal(w).unwrap();
+    let mid = 0.5 * (kd + ks);
+    assert_relative_eq!(k.stiffness(Flank::Drive, 0.0), mid, max_relative = 1e-12);
+    assert_relative_eq!(k.stiffness(Flank::Drive, dz), mid, max_relative = 1e-12);
+    assert_relative_eq!(
+        k.stiffness(Flank::Drive, dz + w / 4.0),
+        0.5 * (mid + ks),
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(
+        k.stiffness(Flank::Drive, tm - w / 4.0),
+        0.5 * (mid + ks),
+        max_relative = 1e-12
+    );
+    assert!(k.jump_angles(Flank::Drive).is_empty() && k.jump_angles(Flank::Coast).is_empty());
+    let n = 100_000;
+    let mean = (0..n)
+        .map(|i| k.stiffness(Flank::Drive, (f64::from(i) + 0.5) / f64::from(n) * tm))
+        .sum::<f64>()
+        / f64::from(n);
+    assert_relative_eq!(mean, rect.mean(), max_relative = 1e-9);
+    assert_relative_eq!(rect.mean(), iso.mesh() * 1e9 * 0.020, max_relative = 1e-12);
+    for i in 0..200 {
+        let theta = (f64::from(i) + 0.5) / 200.0 * tm;
+        for (flank, phase) in [(Flank::Drive, theta), (Flank::Coast, pc - theta)] {
+            let r = phase.rem_euclid(tm);
+            let near = [0.0, dz, tm]
+                .iter()
+                .any(|&j| (r - j).abs() < 0.5 * w + 1e-12);
+            if !near {
+                assert_eq!(k.stiffness(flank, theta), rect.stiffness(flank, theta));
+            }
+        }
+        assert_eq!(
+            k.stiffness(Flank::Coast, theta),
+            k.stiffness(Flank::Drive, pc - theta)
+        );
+    }
+    for bad in [0.0, -w, f64::NAN, dz.min(tm - dz)] {
+        assert!(matches!(
+            iso.trapezoidal(bad),
+            Err(geardyn::Error::InvalidParameter {
+                name: "transition",
+                ..
+            })
+        ));
+    }
+}
