@@ -3,7 +3,7 @@
 
 use std::hint::black_box;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use geardyn::ode::OdeSystem;
 use geardyn::{CoulombFriction, GearPair, Simulation};
 use geardyn::{GearBlank, GearGeometry, Material, PotentialEnergyStiffness};
@@ -128,5 +128,45 @@ fn paper_case_pe_table(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rhs, paper_case, paper_case_pe_table);
+/// Writing the paper case's response (4001 rows, 21 columns) into memory, as CSV and as
+/// `.npy`: the writers' throughput in bytes of output per second.
+fn response_write(c: &mut Criterion) {
+    let pair = paper_pair(CoulombFriction::none());
+    let r = pair
+        .simulate(&Simulation::new(0.2).rtol(1e-6).atol(1e-12))
+        .unwrap();
+    let mut group = c.benchmark_group("response_write");
+    let mut out = Vec::new();
+    #[cfg(feature = "csv")]
+    {
+        r.write_csv_to(&mut out).unwrap();
+        group.throughput(Throughput::Bytes(out.len() as u64));
+        group.bench_function("csv_paper_0.2s", |b| {
+            b.iter(|| {
+                out.clear();
+                r.write_csv_to(&mut out).unwrap();
+                black_box(out.len())
+            })
+        });
+    }
+    out.clear();
+    r.write_npy_to(&mut out).unwrap();
+    group.throughput(Throughput::Bytes(out.len() as u64));
+    group.bench_function("npy_paper_0.2s", |b| {
+        b.iter(|| {
+            out.clear();
+            r.write_npy_to(&mut out).unwrap();
+            black_box(out.len())
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    rhs,
+    paper_case,
+    paper_case_pe_table,
+    response_write
+);
 criterion_main!(benches);

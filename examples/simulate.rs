@@ -29,11 +29,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let npy = std::path::Path::new(out_path)
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("npy"));
+    let writing = std::time::Instant::now();
     if npy {
         response.write_npy(out_path).map_err(|e| e.to_string())?;
     } else {
         response.write_csv(out_path).map_err(|e| e.to_string())?;
     }
+    let written = writing.elapsed();
     println!(
         "simulated {} s of {scenario_path} in {:.1} ms ({} steps, {} rejected, {} rhs evaluations)",
         sim.get_t_end() - sim.get_t_start(),
@@ -47,6 +49,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         response.impacts_on(Flank::Drive).count(),
         response.impacts_on(Flank::Coast).count()
     );
-    println!("wrote {} rows to {out_path}", response.len());
+    println!(
+        "wrote {} rows to {out_path} in {:.1} ms",
+        response.len(),
+        written.as_secs_f64() * 1e3
+    );
     Ok(())
 }

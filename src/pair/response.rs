@@ -76,38 +76,29 @@ impl Impact {
 /// A value of one output column: how it is written to CSV.
 #[cfg(feature = "csv")]
 trait Cell: Copy {
-    /// Writes the value as CSV text into `out` (cleared first).
-    fn write_text(self, out: &mut Vec<u8>);
+    /// Appends the value as CSV text to `out`, formatting floats in `ryu`.
+    fn write_text(self, out: &mut Vec<u8>, ryu: &mut ryu::Buffer);
 }
 
 #[cfg(feature = "csv")]
 impl Cell for f64 {
     #[inline]
-    fn write_text(self, out: &mut Vec<u8>) {
-        out.clear();
-        if self.is_finite() {
-            // The shortest decimal that reads back to the same f64.
-            out.extend_from_slice(ryu::Buffer::new().format_finite(self).as_bytes());
-        } else if self.is_nan() {
-            out.extend_from_slice(b"NaN");
-        } else if self > 0.0 {
-            out.extend_from_slice(b"inf");
-        } else {
-            out.extend_from_slice(b"-inf");
-        }
+    fn write_text(self, out: &mut Vec<u8>, ryu: &mut ryu::Buffer) {
+        // `format` writes the shortest decimal that reads back to the same f64, and `NaN`,
+        // `inf` and `-inf` for the non-finite values.
+        out.extend_from_slice(ryu.format(self).as_bytes());
     }
 }
 
 #[cfg(feature = "csv")]
 impl Cell for ContactState {
     #[inline]
-    fn write_text(self, out: &mut Vec<u8>) {
-        out.clear();
-        out.extend_from_slice(match self.code() {
-            0 => b"0",
-            1 => b"1",
-            -1 => b"-1",
-            _ => b"2",
+    fn write_text(self, out: &mut Vec<u8>, _: &mut ryu::Buffer) {
+        out.extend_from_slice(match self {
+            ContactState::Free => b"0",
+            ContactState::Drive => b"1",
+            ContactState::Coast => b"-1",
+            ContactState::Both => b"2",
         });
     }
 }
@@ -272,21 +263,6 @@ macro_rules! columns {
             /// The number of bytes one sample takes in a [`Response`]'s columns.
             pub const BYTES: usize = std::mem::size_of::<$fty>() $(+ std::mem::size_of::<$ty>())*;
 
-            /// Writes the sample as one CSV record, in the order of [`CSV_HEADER`].
-            #[cfg(feature = "csv")]
-            fn write_record<W: std::io::Write>(
-                &self,
-                w: &mut csv::Writer<W>,
-                cell: &mut Vec<u8>,
-            ) -> csv::Result<()> {
-                self.$first.write_text(cell);
-                w.write_field(&cell)?;
-                $(
-                    self.$name.write_text(cell);
-                    w.write_field(&cell)?;
-                )*
-                w.write_record(None::<&[u8]>)
-            }
         }
 
         impl Response {
@@ -313,6 +289,19 @@ macro_rules! columns {
             /// The NumPy type string of every column, in column order.
             pub(crate) fn npy_descrs() -> Vec<&'static str> {
                 vec![<$fty as NpyField>::DESCR $(, <$ty as NpyField>::DESCR)*]
+            }
+
+            /// Appends sample `i` as one CSV row (in the order of [`CSV_HEADER`], ended by
+            /// a newline).
+            #[cfg(feature = "csv")]
+            #[inline]
+            fn write_csv_row(&self, i: usize, out: &mut Vec<u8>, ryu: &mut ryu::Buffer) {
+                self.columns.$first[i].write_text(out, ryu);
+                $(
+                    out.push(b',');
+                    self.columns.$name[i].write_text(out, ryu);
+                )*
+                out.push(b'\n');
             }
 
             /// Appends sample `i` as one `.npy` record.
@@ -508,23 +497,24 @@ impl Response {
     /// # Errors
     /// The writer's I/O error.
     #[cfg(feature = "csv")]
-    pub fn write_csv_to<W: std::io::Write>(&self, writer: W) -> std::io::Result<()> {
-        let mut w = csv::WriterBuilder::new()
-            .has_headers(false)
-            .from_writer(writer);
-        let csv_io = |e: csv::Error| match e.into_kind() {
-            csv::ErrorKind::Io(e) => e,
-            other => std::io::Error::other(format!("{other:?}")),
-        };
-        w.write_record(COLUMN_NAMES).map_err(csv_io)?;
-        let mut cell = Vec::with_capacity(32);
+    pub fn write_csv_to<W: std::io::Write>(&self, mut writer: W) -> std::io::Result<()> {
+        // The rows are formatted into one buffer that is handed to the writer whenever it
+        // holds `CHUNK` bytes or more: no allocation per row or field, and no quoting pass
+        // (no column name or number needs quotes).
+        const CHUNK: usize = 1 << 16;
+        let mut buf = Vec::with_capacity(CHUNK + 4096);
+        buf.extend_from_slice(CSV_HEADER.as_bytes());
+        buf.push(b'\n');
+        let mut ryu = ryu::Buffer::new();
         for i in 0..self.len() {
-            self.columns
-                .get(i)
-                .write_record(&mut w, &mut cell)
-                .map_err(csv_io)?;
+            self.write_csv_row(i, &mut buf, &mut ryu);
+            if buf.len() >= CHUNK {
+                writer.write_all(&buf)?;
+                buf.clear();
+            }
         }
-        w.flush()
+        writer.write_all(&buf)?;
+        writer.flush()
     }
 }
 

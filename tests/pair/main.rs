@@ -10,6 +10,8 @@ mod imex;
 mod inputs;
 mod limits;
 mod modes;
+#[cfg(feature = "csv")]
+mod output;
 mod paper_findings;
 mod physics;
 mod random_inputs;
