@@ -1,6 +1,7 @@
 //! `GearTrainBuilder`: the parts, the checks of the mesh graph and the assembly.
 
 use super::model::{Edge, GearTrain, LateralBody, MeshData, Rotor, TrainEvent};
+use super::rhs::Step;
 use super::spec::{Body, Mesh, Shaft};
 use crate::error::{Error, Result};
 use crate::geometry::Flank;
@@ -142,6 +143,10 @@ impl GearTrainBuilder {
             m.lateral = m.bodies.map(|b| body_lateral[b]);
         }
         let rotors = self.rotor_list(&body_rotor, &sense, &ratio);
+        for m in &mut meshes {
+            m.angle_ratio = rotors[m.rotors[0]].ratio;
+        }
+        let steps = edges.iter().map(|e| Step::new(e, &meshes)).collect();
         let has_loops =
             meshes.iter().any(|m| m.tree.is_none()) || twists.iter().any(|t| t.tree.is_none());
         let event_map = event_map(&meshes, &drive);
@@ -156,6 +161,7 @@ impl GearTrainBuilder {
             twists,
             lateral,
             edges,
+            steps,
             root,
             drive_body,
             drive,

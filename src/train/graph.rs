@@ -363,6 +363,7 @@ impl GearTrainBuilder {
                 centre_line_angle: psi,
                 phase: 0.0,
                 phase_angle: 0.0,
+                angle_ratio: 0.0,
                 tree: None,
                 pair,
             });

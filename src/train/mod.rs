@@ -19,6 +19,7 @@ mod graph;
 mod model;
 mod modes;
 mod phase;
+mod rhs;
 mod simulate;
 mod spec;
 mod system;

@@ -4,6 +4,7 @@
 use std::cell::RefCell;
 use std::fmt;
 
+use super::rhs::Step;
 use super::spec::Body;
 use crate::contact::ContactLaw;
 use crate::geometry::Flank;
@@ -48,6 +49,9 @@ pub(crate) struct MeshData {
     pub(crate) phase: f64,
     /// `phase * theta_m` \[rad\] of pinion angle.
     pub(crate) phase_angle: f64,
+    /// The pinion rotor's kinematic ratio to the drive: the stiffness angle is
+    /// `angle_ratio * theta_drive + phase_angle`.
+    pub(crate) angle_ratio: f64,
     /// Position index of the mesh's relative coordinate `z` if it is a tree edge.
     pub(crate) tree: Option<usize>,
 }
@@ -133,6 +137,8 @@ pub struct GearTrain {
     pub(crate) twists: Vec<Twist>,
     pub(crate) lateral: Vec<LateralBody>,
     pub(crate) edges: Vec<TreeEdge>,
+    /// The tree edges' constants for the right-hand side, in the order of `edges`.
+    pub(crate) steps: Vec<Step>,
     pub(crate) root: usize,
     pub(crate) drive_body: usize,
     pub(crate) drive: PinionDrive,
@@ -230,7 +236,7 @@ impl GearTrain {
     }
 
     /// The drive rotor's angle, speed and acceleration (0 under a torque) at `(t, y)`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn root_kinematics(&self, t: f64, y: &[f64]) -> (f64, f64, f64) {
         match &self.drive {
             PinionDrive::Prescribed(m) => m.kinematics(t),
@@ -336,7 +342,7 @@ impl GearTrain {
                 lat_v[3],
             ],
             lateral: lat,
-            angle: self.rotors[rp].ratio * root + m.phase_angle,
+            angle: m.angle_ratio * root + m.phase_angle,
         }
     }
 

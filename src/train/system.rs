@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use super::model::{Edge, GearTrain, Scratch};
+use super::model::{GearTrain, Scratch};
 use crate::contact::ContactLaw;
 use crate::geometry::Flank;
 use crate::ode::{Direction, OdeSystem};
@@ -24,21 +24,6 @@ impl GearTrain {
             }
         };
     }
-
-    /// All loads at `(t, y)` into the scratch space; returns the drive's prescribed
-    /// acceleration (0 under a torque).
-    #[inline]
-    pub(crate) fn loads(&self, t: f64, y: &[f64], s: &mut Scratch) -> f64 {
-        let alpha0 = self.rotor_kinematics(t, y, s);
-        s.torque.fill(0.0);
-        s.force.fill([0.0; 2]);
-        for i in 0..self.meshes.len() {
-            let k = self.mesh_kinematics(i, y, s);
-            self.mesh_load(i, &k, false, s);
-        }
-        self.support_loads(y, s);
-        alpha0
-    }
 }
 
 impl OdeSystem<f64> for GearTrain {
@@ -47,30 +32,7 @@ impl OdeSystem<f64> for GearTrain {
     }
 
     fn rhs(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        let n = self.positions;
-        let (ne, nl) = (self.edges.len(), self.lateral.len());
-        self.with_scratch(|s| {
-            let alpha0 = self.loads(t, y, s);
-            self.accelerations(t, alpha0, s);
-            let (dp, dv) = dydt.split_at_mut(n);
-            dp.copy_from_slice(&y[n..]);
-            for (i, e) in self.edges.iter().enumerate() {
-                dv[i] = match e.edge {
-                    Edge::Mesh { mesh, .. } => {
-                        let m = &self.meshes[mesh];
-                        m.rgb * s.alpha[m.rotors[1]] - m.rpb * s.alpha[m.rotors[0]]
-                    }
-                    Edge::Twist { .. } => s.alpha[e.child] - s.alpha[e.parent],
-                };
-            }
-            for (l, b) in self.lateral.iter().enumerate() {
-                dv[ne + l] = s.force[l][0] * b.inv_mass;
-                dv[ne + nl + l] = s.force[l][1] * b.inv_mass;
-            }
-            if let PinionDrive::Torque(_) = self.drive {
-                dv[n - 1] = s.alpha[self.root];
-            }
-        });
+        self.rhs_fast(t, y, dydt);
     }
 
     fn event_count(&self) -> usize {

@@ -98,3 +98,37 @@ fn torque_driven_pair_is_the_pair() {
     let omega_p = rt.body(0).omega.clone();
     assert_eq!(omega_p, rp.omega_p());
 }
+
+/// The right-hand side bit for bit with both flanks' states exercised: the drive flank
+/// engaged, then the coast flank, with and without friction, under prescribed motion and
+/// under a torque.
+#[test]
+fn engaged_right_hand_side_is_the_pairs_bit_for_bit() {
+    use geardyn::CoulombFriction;
+    for friction in [CoulombFriction::none(), CoulombFriction::paper()] {
+        let prescribed = GearPair::builder().friction(friction).build().unwrap();
+        let torque = GearPair::builder()
+            .friction(friction)
+            .drive(PinionDrive::torque(|t| 3.0 + (40.0 * t).sin()))
+            .drag_torque(1.5)
+            .build()
+            .unwrap();
+        for pair in [prescribed, torque] {
+            let train = train_of(&pair);
+            let (n, eta) = (pair.positions(), pair.half_backlash());
+            for (z, t) in [(-(eta + 2e-6), 0.0123), (eta + 3e-6, 0.0371)] {
+                let mut y: Vec<f64> = (0..2 * n).map(|i| 1e-7 * (1.0 + i as f64).cos()).collect();
+                y[0] = z;
+                y[n] = -1e-3;
+                if n == 6 {
+                    y[2 * n - 1] = 90.0;
+                }
+                let (mut a, mut b) = (vec![0.0; 2 * n], vec![0.0; 2 * n]);
+                pair.rhs(t, &y, &mut a);
+                train.rhs(t, &y, &mut b);
+                assert!(a[n] != 0.0, "the mesh is loaded");
+                assert_eq!(a, b, "z = {z:e}");
+            }
+        }
+    }
+}

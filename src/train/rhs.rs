@@ -1,0 +1,243 @@
+//! The train's right-hand side, written for speed: every constant resolved when the train
+//! is built ([`Step`]), the rotors' speeds computed once per evaluation, the lateral
+//! forces accumulated in place in the derivative, and the rotor buffers on the stack for
+//! trains of up to [`STACK_ROTORS`] rotors (the thread's scratch space above that).
+//!
+//! The arithmetic is the pair's, operation for operation, so that a two-gear train's
+//! right-hand side equals [`GearPair`](crate::GearPair)'s bit for bit
+//! (`tests/train/reduction.rs`).
+
+use super::model::{Edge, GearTrain, MeshData, TreeEdge};
+use crate::pair::PinionDrive;
+
+/// Trains with at most this many rotors keep the right-hand side's buffers on the stack.
+pub(crate) const STACK_ROTORS: usize = 8;
+
+/// A tree edge reduced to the constants the right-hand side needs.
+///
+/// The child's speed (or deviation) is `(k * parent + s * v) * inv` for the edge's rate
+/// `v`; the edge's relative acceleration is `c[1] * alpha[r[1]] - c[0] * alpha[r[0]]`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Step {
+    pub(crate) parent: usize,
+    pub(crate) child: usize,
+    pub(crate) k: f64,
+    pub(crate) s: f64,
+    pub(crate) inv: f64,
+    pub(crate) r: [usize; 2],
+    pub(crate) c: [f64; 2],
+}
+
+impl Step {
+    /// The step of tree edge `e`.
+    pub(crate) fn new(e: &TreeEdge, meshes: &[MeshData]) -> Self {
+        let (parent, child) = (e.parent, e.child);
+        match e.edge {
+            Edge::Mesh {
+                mesh,
+                child_is_gear,
+            } => {
+                let m = &meshes[mesh];
+                let (k, s, inv) = if child_is_gear {
+                    (m.rpb, 1.0, m.inv_rgb)
+                } else {
+                    (m.rgb, -1.0, m.inv_rpb)
+                };
+                Self {
+                    parent,
+                    child,
+                    k,
+                    s,
+                    inv,
+                    r: m.rotors,
+                    c: [m.rpb, m.rgb],
+                }
+            }
+            Edge::Twist { .. } => Self {
+                parent,
+                child,
+                k: 1.0,
+                s: 1.0,
+                inv: 1.0,
+                r: [parent, child],
+                c: [1.0, 1.0],
+            },
+        }
+    }
+}
+
+/// The rotor buffers of one evaluation: speeds, torques (then accelerations) and, with
+/// loops, the deviations from the rigid kinematics and their rates.
+struct Rotors<'a> {
+    omega: &'a mut [f64],
+    torque: &'a mut [f64],
+    eps: &'a mut [f64],
+    eps_rate: &'a mut [f64],
+}
+
+impl GearTrain {
+    /// The right-hand side (see [`OdeSystem::rhs`](crate::ode::OdeSystem::rhs)).
+    ///
+    /// # Panics
+    /// If `y` or `dydt` is not of the state's length.
+    #[inline]
+    pub(crate) fn rhs_fast(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let nr = self.rotors.len();
+        if nr <= STACK_ROTORS {
+            let mut buf = [[0.0; STACK_ROTORS]; 2];
+            let [omega, torque] = &mut buf;
+            if self.has_loops {
+                let mut dev = [[0.0; STACK_ROTORS]; 2];
+                let [eps, eps_rate] = &mut dev;
+                let b = Rotors {
+                    omega: &mut omega[..nr],
+                    torque: &mut torque[..nr],
+                    eps: &mut eps[..nr],
+                    eps_rate: &mut eps_rate[..nr],
+                };
+                self.rhs_with::<true>(t, y, dydt, b);
+            } else {
+                let b = Rotors {
+                    omega: &mut omega[..nr],
+                    torque: &mut torque[..nr],
+                    eps: &mut [],
+                    eps_rate: &mut [],
+                };
+                self.rhs_with::<false>(t, y, dydt, b);
+            }
+        } else {
+            self.with_scratch(|s| {
+                s.torque.fill(0.0);
+                let b = Rotors {
+                    omega: &mut s.omega,
+                    torque: &mut s.torque,
+                    eps: &mut s.eps,
+                    eps_rate: &mut s.eps_rate,
+                };
+                if self.has_loops {
+                    self.rhs_with::<true>(t, y, dydt, b);
+                } else {
+                    self.rhs_with::<false>(t, y, dydt, b);
+                }
+            });
+        }
+    }
+
+    /// The right-hand side with `b.torque` zeroed; `LOOPS` if some mesh or segment closes
+    /// a loop (then `b.eps`, `b.eps_rate` hold one entry per rotor).
+    #[inline(always)]
+    fn rhs_with<const LOOPS: bool>(&self, t: f64, y: &[f64], dydt: &mut [f64], b: Rotors<'_>) {
+        let n = self.positions;
+        assert!(y.len() == 2 * n && dydt.len() == 2 * n, "state length");
+        let (ne, nl) = (self.edges.len(), self.lateral.len());
+        let (pos, vel) = y.split_at(n);
+        let (dp, dv) = dydt.split_at_mut(n);
+        let (theta0, omega0, alpha0) = self.root_kinematics(t, y);
+        let Rotors {
+            omega,
+            torque,
+            eps,
+            eps_rate,
+        } = b;
+        omega[self.root] = omega0;
+        for (st, (&q, &v)) in self.steps.iter().zip(pos.iter().zip(vel)) {
+            omega[st.child] = (st.k * omega[st.parent] + st.s * v) * st.inv;
+            if LOOPS {
+                eps[st.child] = (st.k * eps[st.parent] + st.s * q) * st.inv;
+                eps_rate[st.child] = (st.k * eps_rate[st.parent] + st.s * v) * st.inv;
+            }
+        }
+        // The lateral forces accumulate in their accelerations' places.
+        let (dv_rot, dv_lat) = dv.split_at_mut(ne);
+        let (fx, rest) = dv_lat.split_at_mut(nl);
+        let fy = &mut rest[..nl];
+        fx.fill(0.0);
+        fy.fill(0.0);
+        let (px, py) = (&pos[ne..ne + nl], &pos[ne + nl..ne + 2 * nl]);
+        let (vx, vy) = (&vel[ne..ne + nl], &vel[ne + nl..ne + 2 * nl]);
+        for m in &self.meshes {
+            let [ex, ey] = m.frame;
+            let mut lat = [0.0; 4];
+            let mut lat_v = [0.0; 4];
+            for role in 0..2 {
+                if let Some(l) = m.lateral[role] {
+                    let (x, y) = (px[l], py[l]);
+                    let (u, w) = (vx[l], vy[l]);
+                    lat[role] = ex[0] * x + ex[1] * y;
+                    lat[2 + role] = ey[0] * x + ey[1] * y;
+                    lat_v[role] = ex[0] * u + ex[1] * w;
+                    lat_v[2 + role] = ey[0] * u + ey[1] * w;
+                }
+            }
+            let [rp, rg] = m.rotors;
+            let (z, zdot) = match m.tree {
+                Some(k) => (pos[k], vel[k]),
+                None if LOOPS => (
+                    m.rgb * eps[rg] - m.rpb * eps[rp],
+                    m.rgb * eps_rate[rg] - m.rpb * eps_rate[rp],
+                ),
+                None => unreachable!("a loop mesh in a train without loops"),
+            };
+            let mut gap = [0.0; 2];
+            let mut rate = [0.0; 2];
+            for f in 0..2 {
+                let g = &m.pair.gradient[f];
+                gap[f] = -z + g[2] * lat[0] + g[3] * lat[1] + g[4] * lat[2] + g[5] * lat[3];
+                rate[f] =
+                    -zdot + g[2] * lat_v[0] + g[3] * lat_v[1] + g[4] * lat_v[2] + g[5] * lat_v[3];
+            }
+            let qdot = [omega[rp], omega[rg], lat_v[0], lat_v[1], lat_v[2], lat_v[3]];
+            let angle = m.angle_ratio * theta0 + m.phase_angle;
+            let mut f = [0.0; 6];
+            m.pair.mesh_into(angle, gap, rate, &qdot, false, &mut f);
+            torque[rp] += f[0];
+            torque[rg] += f[1];
+            for role in 0..2 {
+                if let Some(l) = m.lateral[role] {
+                    let (a, c) = (f[2 + role], f[4 + role]);
+                    fx[l] += a * ex[0] + c * ey[0];
+                    fy[l] += a * ex[1] + c * ey[1];
+                }
+            }
+        }
+        for tw in &self.twists {
+            let [a, b] = tw.rotors;
+            let (phi, rate) = match tw.tree {
+                Some(k) => (pos[k], vel[k]),
+                None if LOOPS => (eps[b] - eps[a], eps_rate[b] - eps_rate[a]),
+                None => unreachable!("a loop segment in a train without loops"),
+            };
+            let load = tw.stiffness * phi + tw.damping * rate;
+            torque[a] += load;
+            torque[b] -= load;
+        }
+        // Drag, then the accelerations in place of the torques; a driving torque joins
+        // the drive rotor's loads before the division, as in the pair.
+        let root = &self.rotors[self.root];
+        let root_torque =
+            torque[self.root] - (root.drag_torque + root.viscous_drag * omega[self.root]);
+        for ((tq, w), rotor) in torque.iter_mut().zip(omega.iter()).zip(&self.rotors) {
+            *tq -= rotor.drag_torque + rotor.viscous_drag * w;
+            *tq *= rotor.inv_inertia;
+        }
+        let alpha = torque;
+        alpha[self.root] = match &self.drive {
+            PinionDrive::Prescribed(_) => alpha0,
+            PinionDrive::Torque(tp) => (root_torque + tp(t)) * root.inv_inertia,
+        };
+        let bodies = self.lateral.iter().zip(fx.iter_mut().zip(fy.iter_mut()));
+        for (l, (b, (fx, fy))) in bodies.enumerate() {
+            *fx -= b.stiffness[0] * px[l] + b.damping[0] * vx[l];
+            *fy -= b.stiffness[1] * py[l] + b.damping[1] * vy[l];
+            *fx *= b.inv_mass;
+            *fy *= b.inv_mass;
+        }
+        for (d, st) in dv_rot.iter_mut().zip(&self.steps) {
+            *d = st.c[1] * alpha[st.r[1]] - st.c[0] * alpha[st.r[0]];
+        }
+        dp.copy_from_slice(vel);
+        if let PinionDrive::Torque(_) = self.drive {
+            dv[n - 1] = alpha[self.root];
+        }
+    }
+}
