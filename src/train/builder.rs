@@ -146,7 +146,10 @@ impl GearTrainBuilder {
         for m in &mut meshes {
             m.angle_ratio = rotors[m.rotors[0]].ratio;
         }
-        let steps = edges.iter().map(|e| Step::new(e, &meshes)).collect();
+        let steps = edges
+            .iter()
+            .map(|e| Step::new(e, &meshes, &rotors))
+            .collect();
         let has_loops =
             meshes.iter().any(|m| m.tree.is_none()) || twists.iter().any(|t| t.tree.is_none());
         let event_map = event_map(&meshes, &drive);

@@ -7,7 +7,7 @@
 //! right-hand side equals [`GearPair`](crate::GearPair)'s bit for bit
 //! (`tests/train/reduction.rs`).
 
-use super::model::{Edge, GearTrain, MeshData, TreeEdge};
+use super::model::{Edge, GearTrain, MeshData, Rotor, TreeEdge};
 use crate::pair::PinionDrive;
 
 /// Trains with at most this many rotors keep the right-hand side's buffers on the stack.
@@ -16,7 +16,9 @@ pub(crate) const STACK_ROTORS: usize = 8;
 /// A tree edge reduced to the constants the right-hand side needs.
 ///
 /// The child's speed (or deviation) is `(k * parent + s * v) * inv` for the edge's rate
-/// `v`; the edge's relative acceleration is `c[1] * alpha[r[1]] - c[0] * alpha[r[0]]`.
+/// `v`; the edge's relative acceleration is `c[1] * alpha[r[1]] - c[0] * alpha[r[0]]`;
+/// the child rotor's drag is `drag + viscous * omega` and its acceleration
+/// `torque * inv_inertia`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Step {
     pub(crate) parent: usize,
@@ -26,12 +28,17 @@ pub(crate) struct Step {
     pub(crate) inv: f64,
     pub(crate) r: [usize; 2],
     pub(crate) c: [f64; 2],
+    pub(crate) drag: f64,
+    pub(crate) viscous: f64,
+    pub(crate) inv_inertia: f64,
 }
 
 impl Step {
     /// The step of tree edge `e`.
-    pub(crate) fn new(e: &TreeEdge, meshes: &[MeshData]) -> Self {
+    pub(crate) fn new(e: &TreeEdge, meshes: &[MeshData], rotors: &[Rotor]) -> Self {
         let (parent, child) = (e.parent, e.child);
+        let (drag, viscous) = (rotors[child].drag_torque, rotors[child].viscous_drag);
+        let inv_inertia = rotors[child].inv_inertia;
         match e.edge {
             Edge::Mesh {
                 mesh,
@@ -51,6 +58,9 @@ impl Step {
                     inv,
                     r: m.rotors,
                     c: [m.rpb, m.rgb],
+                    drag,
+                    viscous,
+                    inv_inertia,
                 }
             }
             Edge::Twist { .. } => Self {
@@ -61,6 +71,9 @@ impl Step {
                 inv: 1.0,
                 r: [parent, child],
                 c: [1.0, 1.0],
+                drag,
+                viscous,
+                inv_inertia,
             },
         }
     }
@@ -83,31 +96,39 @@ impl GearTrain {
     #[inline]
     pub(crate) fn rhs_fast(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let nr = self.rotors.len();
-        if nr <= STACK_ROTORS {
+        if nr <= STACK_ROTORS && !self.has_loops {
+            // The common case: a tree of a few rotors.
             let mut buf = [[0.0; STACK_ROTORS]; 2];
             let [omega, torque] = &mut buf;
-            if self.has_loops {
-                let mut dev = [[0.0; STACK_ROTORS]; 2];
-                let [eps, eps_rate] = &mut dev;
-                let b = Rotors {
-                    omega: &mut omega[..nr],
-                    torque: &mut torque[..nr],
-                    eps: &mut eps[..nr],
-                    eps_rate: &mut eps_rate[..nr],
-                };
-                self.rhs_with::<true>(t, y, dydt, b);
-            } else {
-                let b = Rotors {
-                    omega: &mut omega[..nr],
-                    torque: &mut torque[..nr],
-                    eps: &mut [],
-                    eps_rate: &mut [],
-                };
-                self.rhs_with::<false>(t, y, dydt, b);
-            }
+            let b = Rotors {
+                omega: &mut omega[..nr],
+                torque: &mut torque[..nr],
+                eps: &mut [],
+                eps_rate: &mut [],
+            };
+            self.rhs_with::<false>(t, y, dydt, b);
+        } else {
+            self.rhs_general(t, y, dydt);
+        }
+    }
+
+    /// The right-hand side of a train with loops or with many rotors, kept out of line so
+    /// that the common case stays small.
+    #[inline(never)]
+    fn rhs_general(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        let nr = self.rotors.len();
+        if nr <= STACK_ROTORS {
+            let mut buf = [[0.0; STACK_ROTORS]; 4];
+            let [omega, torque, eps, eps_rate] = &mut buf;
+            let b = Rotors {
+                omega: &mut omega[..nr],
+                torque: &mut torque[..nr],
+                eps: &mut eps[..nr],
+                eps_rate: &mut eps_rate[..nr],
+            };
+            self.rhs_with::<true>(t, y, dydt, b);
         } else {
             self.with_scratch(|s| {
-                s.torque.fill(0.0);
                 let b = Rotors {
                     omega: &mut s.omega,
                     torque: &mut s.torque,
@@ -123,7 +144,7 @@ impl GearTrain {
         }
     }
 
-    /// The right-hand side with `b.torque` zeroed; `LOOPS` if some mesh or segment closes
+    /// The right-hand side with every entry of `b` to be overwritten; `LOOPS` if some mesh or segment closes
     /// a loop (then `b.eps`, `b.eps_rate` hold one entry per rotor).
     #[inline(always)]
     fn rhs_with<const LOOPS: bool>(&self, t: f64, y: &[f64], dydt: &mut [f64], b: Rotors<'_>) {
@@ -139,22 +160,31 @@ impl GearTrain {
             eps,
             eps_rate,
         } = b;
+        // Every rotor's speed, and its drag as the first of its loads.
+        let root = &self.rotors[self.root];
         omega[self.root] = omega0;
-        for (st, (&q, &v)) in self.steps.iter().zip(pos.iter().zip(vel)) {
-            omega[st.child] = (st.k * omega[st.parent] + st.s * v) * st.inv;
+        torque[self.root] = -(root.drag_torque + root.viscous_drag * omega0);
+        for (i, st) in self.steps.iter().enumerate() {
+            let (q, v) = (pos[i], vel[i]);
+            let w = (st.k * omega[st.parent] + st.s * v) * st.inv;
+            omega[st.child] = w;
+            torque[st.child] = -(st.drag + st.viscous * w);
             if LOOPS {
                 eps[st.child] = (st.k * eps[st.parent] + st.s * q) * st.inv;
                 eps_rate[st.child] = (st.k * eps_rate[st.parent] + st.s * v) * st.inv;
             }
         }
-        // The lateral forces accumulate in their accelerations' places.
+        // The lateral forces accumulate in their accelerations' places, the bearings'
+        // first.
         let (dv_rot, dv_lat) = dv.split_at_mut(ne);
         let (fx, rest) = dv_lat.split_at_mut(nl);
         let fy = &mut rest[..nl];
-        fx.fill(0.0);
-        fy.fill(0.0);
         let (px, py) = (&pos[ne..ne + nl], &pos[ne + nl..ne + 2 * nl]);
         let (vx, vy) = (&vel[ne..ne + nl], &vel[ne + nl..ne + 2 * nl]);
+        for (l, b) in self.lateral.iter().enumerate() {
+            fx[l] = -(b.stiffness[0] * px[l] + b.damping[0] * vx[l]);
+            fy[l] = -(b.stiffness[1] * py[l] + b.damping[1] * vy[l]);
+        }
         for m in &self.meshes {
             let [ex, ey] = m.frame;
             let mut lat = [0.0; 4];
@@ -211,29 +241,21 @@ impl GearTrain {
             torque[a] += load;
             torque[b] -= load;
         }
-        // Drag, then the accelerations in place of the torques; a driving torque joins
-        // the drive rotor's loads before the division, as in the pair.
-        let root = &self.rotors[self.root];
-        let root_torque =
-            torque[self.root] - (root.drag_torque + root.viscous_drag * omega[self.root]);
-        for ((tq, w), rotor) in torque.iter_mut().zip(omega.iter()).zip(&self.rotors) {
-            *tq -= rotor.drag_torque + rotor.viscous_drag * w;
-            *tq *= rotor.inv_inertia;
-        }
+        // The accelerations in place of the torques, parents before children, and each
+        // edge's relative acceleration; a driving torque joins the drive rotor's loads
+        // before the division, as in the pair.
         let alpha = torque;
         alpha[self.root] = match &self.drive {
             PinionDrive::Prescribed(_) => alpha0,
-            PinionDrive::Torque(tp) => (root_torque + tp(t)) * root.inv_inertia,
+            PinionDrive::Torque(tp) => (alpha[self.root] + tp(t)) * root.inv_inertia,
         };
-        let bodies = self.lateral.iter().zip(fx.iter_mut().zip(fy.iter_mut()));
-        for (l, (b, (fx, fy))) in bodies.enumerate() {
-            *fx -= b.stiffness[0] * px[l] + b.damping[0] * vx[l];
-            *fy -= b.stiffness[1] * py[l] + b.damping[1] * vy[l];
+        for (i, st) in self.steps.iter().enumerate() {
+            alpha[st.child] *= st.inv_inertia;
+            dv_rot[i] = st.c[1] * alpha[st.r[1]] - st.c[0] * alpha[st.r[0]];
+        }
+        for (b, (fx, fy)) in self.lateral.iter().zip(fx.iter_mut().zip(fy.iter_mut())) {
             *fx *= b.inv_mass;
             *fy *= b.inv_mass;
-        }
-        for (d, st) in dv_rot.iter_mut().zip(&self.steps) {
-            *d = st.c[1] * alpha[st.r[1]] - st.c[0] * alpha[st.r[0]];
         }
         dp.copy_from_slice(vel);
         if let PinionDrive::Torque(_) = self.drive {
