@@ -35,6 +35,27 @@ impl OdeSystem<f64> for GearTrain {
         self.rhs_fast(t, y, dydt);
     }
 
+    /// The constant-coefficient linear terms: every position's rate and the bearing
+    /// springs and dampers of every laterally free body, in both global directions (the
+    /// stiff terms, `docs/theory.md` section 11). The meshes, shafts, drag and drive stay
+    /// in the non-linear rest.
+    fn linear_part(&self, l: &mut [f64]) -> bool {
+        let n = self.positions;
+        let dim = 2 * n;
+        for i in 0..n {
+            l[i * dim + n + i] = 1.0;
+        }
+        let (ne, nl) = (self.edges.len(), self.lateral.len());
+        for (k, b) in self.lateral.iter().enumerate() {
+            for d in 0..2 {
+                let j = ne + d * nl + k;
+                l[(n + j) * dim + j] = -b.stiffness[d] * b.inv_mass;
+                l[(n + j) * dim + n + j] = -b.damping[d] * b.inv_mass;
+            }
+        }
+        true
+    }
+
     fn event_count(&self) -> usize {
         self.event_map.len()
     }

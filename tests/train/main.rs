@@ -5,6 +5,7 @@ mod bad_input;
 mod coast_down;
 mod common;
 mod energy;
+mod imex;
 mod modes;
 mod phase;
 mod reduction;
