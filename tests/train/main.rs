@@ -8,6 +8,7 @@ mod energy;
 mod imex;
 mod modes;
 mod phase;
+mod random;
 mod reduction;
 #[cfg(feature = "serde")]
 mod scenario;
