@@ -350,6 +350,15 @@ impl GearTrainBuilder {
             let (sin, cos) = (psi - s * alpha).sin_cos();
             let frame = [[cos, sin], [-s * sin, s * cos]];
             let (rpb, rgb) = (geom.pinion_base_radius(), geom.gear_base_radius());
+            let gap_gradient = pair.gradient.map(|g| {
+                let [ex, ey] = frame;
+                [
+                    g[2] * ex[0] + g[4] * ey[0],
+                    g[3] * ex[0] + g[5] * ey[0],
+                    g[2] * ex[1] + g[4] * ey[1],
+                    g[3] * ex[1] + g[5] * ey[1],
+                ]
+            });
             out.push(MeshData {
                 name: m.name.clone(),
                 bodies: mesh_bodies[i],
@@ -360,6 +369,7 @@ impl GearTrainBuilder {
                 inv_rgb: 1.0 / rgb,
                 inv_rpb: 1.0 / rpb,
                 frame,
+                gap_gradient,
                 centre_line_angle: psi,
                 phase: 0.0,
                 phase_angle: 0.0,

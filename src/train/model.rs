@@ -43,6 +43,9 @@ pub(crate) struct MeshData {
     pub(crate) inv_rpb: f64,
     /// The mesh frame's unit vectors `e_x`, `e_y` in the global frame.
     pub(crate) frame: [[f64; 2]; 2],
+    /// Each flank's gap gradient in the global lateral coordinates `[X_p, X_g, Y_p, Y_g]`
+    /// (the pair's lateral gradient through the frame).
+    pub(crate) gap_gradient: [[f64; 4]; 2],
     /// Centre-line angle in the global frame \[rad\].
     pub(crate) centre_line_angle: f64,
     /// Meshing phase at t = 0, a fraction of the mesh cycle in `[0, 1)`.

@@ -187,16 +187,13 @@ impl GearTrain {
         }
         for m in &self.meshes {
             let [ex, ey] = m.frame;
+            // Global `[X_p, X_g, Y_p, Y_g]` and their rates.
             let mut lat = [0.0; 4];
             let mut lat_v = [0.0; 4];
             for role in 0..2 {
                 if let Some(l) = m.lateral[role] {
-                    let (x, y) = (px[l], py[l]);
-                    let (u, w) = (vx[l], vy[l]);
-                    lat[role] = ex[0] * x + ex[1] * y;
-                    lat[2 + role] = ey[0] * x + ey[1] * y;
-                    lat_v[role] = ex[0] * u + ex[1] * w;
-                    lat_v[2 + role] = ey[0] * u + ey[1] * w;
+                    (lat[role], lat[2 + role]) = (px[l], py[l]);
+                    (lat_v[role], lat_v[2 + role]) = (vx[l], vy[l]);
                 }
             }
             let [rp, rg] = m.rotors;
@@ -211,12 +208,21 @@ impl GearTrain {
             let mut gap = [0.0; 2];
             let mut rate = [0.0; 2];
             for f in 0..2 {
-                let g = &m.pair.gradient[f];
-                gap[f] = -z + g[2] * lat[0] + g[3] * lat[1] + g[4] * lat[2] + g[5] * lat[3];
+                let g = &m.gap_gradient[f];
+                gap[f] = -z + g[0] * lat[0] + g[1] * lat[1] + g[2] * lat[2] + g[3] * lat[3];
                 rate[f] =
-                    -zdot + g[2] * lat_v[0] + g[3] * lat_v[1] + g[4] * lat_v[2] + g[5] * lat_v[3];
+                    -zdot + g[0] * lat_v[0] + g[1] * lat_v[1] + g[2] * lat_v[2] + g[3] * lat_v[3];
             }
-            let qdot = [omega[rp], omega[rg], lat_v[0], lat_v[1], lat_v[2], lat_v[3]];
+            // The mesh-frame lateral rates, which only friction reads.
+            let mut local = [0.0; 4];
+            if m.pair.has_friction {
+                for role in 0..2 {
+                    let (u, w) = (lat_v[role], lat_v[2 + role]);
+                    local[role] = ex[0] * u + ex[1] * w;
+                    local[2 + role] = ey[0] * u + ey[1] * w;
+                }
+            }
+            let qdot = [omega[rp], omega[rg], local[0], local[1], local[2], local[3]];
             let angle = m.angle_ratio * theta0 + m.phase_angle;
             let mut f = [0.0; 6];
             m.pair.mesh_into(angle, gap, rate, &qdot, false, &mut f);
