@@ -88,6 +88,17 @@ struct Rotors<'a> {
     eps_rate: &'a mut [f64],
 }
 
+/// The state split for the meshes: all positions and rates, and the lateral bodies' `X`,
+/// `Y` and their rates.
+struct State<'a> {
+    pos: &'a [f64],
+    vel: &'a [f64],
+    px: &'a [f64],
+    py: &'a [f64],
+    vx: &'a [f64],
+    vy: &'a [f64],
+}
+
 impl GearTrain {
     /// The right-hand side (see [`OdeSystem::rhs`](crate::ode::OdeSystem::rhs)).
     ///
@@ -154,26 +165,9 @@ impl GearTrain {
         let (pos, vel) = y.split_at(n);
         let (dp, dv) = dydt.split_at_mut(n);
         let (theta0, omega0, alpha0) = self.root_kinematics(t, y);
-        let Rotors {
-            omega,
-            torque,
-            eps,
-            eps_rate,
-        } = b;
-        // Every rotor's speed, and its drag as the first of its loads.
+        let mut r = b;
         let root = &self.rotors[self.root];
-        omega[self.root] = omega0;
-        torque[self.root] = -(root.drag_torque + root.viscous_drag * omega0);
-        for (i, st) in self.steps.iter().enumerate() {
-            let (q, v) = (pos[i], vel[i]);
-            let w = (st.k * omega[st.parent] + st.s * v) * st.inv;
-            omega[st.child] = w;
-            torque[st.child] = -(st.drag + st.viscous * w);
-            if LOOPS {
-                eps[st.child] = (st.k * eps[st.parent] + st.s * q) * st.inv;
-                eps_rate[st.child] = (st.k * eps_rate[st.parent] + st.s * v) * st.inv;
-            }
-        }
+        self.rotor_speeds::<LOOPS>(omega0, pos, vel, &mut r);
         // The lateral forces accumulate in their accelerations' places, the bearings'
         // first.
         let (dv_rot, dv_lat) = dv.split_at_mut(ne);
@@ -185,57 +179,23 @@ impl GearTrain {
             fx[l] = -(b.stiffness[0] * px[l] + b.damping[0] * vx[l]);
             fy[l] = -(b.stiffness[1] * py[l] + b.damping[1] * vy[l]);
         }
+        let state = State {
+            pos,
+            vel,
+            px,
+            py,
+            vx,
+            vy,
+        };
         for m in &self.meshes {
-            let [ex, ey] = m.frame;
-            // Global `[X_p, X_g, Y_p, Y_g]` and their rates.
-            let mut lat = [0.0; 4];
-            let mut lat_v = [0.0; 4];
-            for role in 0..2 {
-                if let Some(l) = m.lateral[role] {
-                    (lat[role], lat[2 + role]) = (px[l], py[l]);
-                    (lat_v[role], lat_v[2 + role]) = (vx[l], vy[l]);
-                }
-            }
-            let [rp, rg] = m.rotors;
-            let (z, zdot) = match m.tree {
-                Some(k) => (pos[k], vel[k]),
-                None if LOOPS => (
-                    m.rgb * eps[rg] - m.rpb * eps[rp],
-                    m.rgb * eps_rate[rg] - m.rpb * eps_rate[rp],
-                ),
-                None => unreachable!("a loop mesh in a train without loops"),
-            };
-            let mut gap = [0.0; 2];
-            let mut rate = [0.0; 2];
-            for f in 0..2 {
-                let g = &m.gap_gradient[f];
-                gap[f] = -z + g[0] * lat[0] + g[1] * lat[1] + g[2] * lat[2] + g[3] * lat[3];
-                rate[f] =
-                    -zdot + g[0] * lat_v[0] + g[1] * lat_v[1] + g[2] * lat_v[2] + g[3] * lat_v[3];
-            }
-            // The mesh-frame lateral rates, which only friction reads.
-            let mut local = [0.0; 4];
-            if m.pair.has_friction {
-                for role in 0..2 {
-                    let (u, w) = (lat_v[role], lat_v[2 + role]);
-                    local[role] = ex[0] * u + ex[1] * w;
-                    local[2 + role] = ey[0] * u + ey[1] * w;
-                }
-            }
-            let qdot = [omega[rp], omega[rg], local[0], local[1], local[2], local[3]];
-            let angle = m.angle_ratio * theta0 + m.phase_angle;
-            let mut f = [0.0; 6];
-            m.pair.mesh_into(angle, gap, rate, &qdot, false, &mut f);
-            torque[rp] += f[0];
-            torque[rg] += f[1];
-            for role in 0..2 {
-                if let Some(l) = m.lateral[role] {
-                    let (a, c) = (f[2 + role], f[4 + role]);
-                    fx[l] += a * ex[0] + c * ey[0];
-                    fy[l] += a * ex[1] + c * ey[1];
-                }
-            }
+            self.add_mesh::<LOOPS>(m, theta0, &state, &mut r, fx, fy);
         }
+        let Rotors {
+            omega: _,
+            torque,
+            eps,
+            eps_rate,
+        } = r;
         for tw in &self.twists {
             let [a, b] = tw.rotors;
             let (phi, rate) = match tw.tree {
@@ -266,6 +226,99 @@ impl GearTrain {
         dp.copy_from_slice(vel);
         if let PinionDrive::Torque(_) = self.drive {
             dv[n - 1] = alpha[self.root];
+        }
+    }
+
+    /// Adds mesh `m`'s contact and friction into the rotor torques and the lateral forces.
+    #[inline(always)]
+    fn add_mesh<const LOOPS: bool>(
+        &self,
+        m: &MeshData,
+        theta0: f64,
+        s: &State<'_>,
+        r: &mut Rotors<'_>,
+        fx: &mut [f64],
+        fy: &mut [f64],
+    ) {
+        let [ex, ey] = m.frame;
+        // Global `[X_p, X_g, Y_p, Y_g]` and their rates.
+        let mut lat = [0.0; 4];
+        let mut lat_v = [0.0; 4];
+        for role in 0..2 {
+            if let Some(l) = m.lateral[role] {
+                (lat[role], lat[2 + role]) = (s.px[l], s.py[l]);
+                (lat_v[role], lat_v[2 + role]) = (s.vx[l], s.vy[l]);
+            }
+        }
+        let [rp, rg] = m.rotors;
+        let (z, zdot) = match m.tree {
+            Some(k) => (s.pos[k], s.vel[k]),
+            None if LOOPS => (
+                m.rgb * r.eps[rg] - m.rpb * r.eps[rp],
+                m.rgb * r.eps_rate[rg] - m.rpb * r.eps_rate[rp],
+            ),
+            None => unreachable!("a loop mesh in a train without loops"),
+        };
+        let mut gap = [0.0; 2];
+        let mut rate = [0.0; 2];
+        for f in 0..2 {
+            let g = &m.gap_gradient[f];
+            gap[f] = -z + g[0] * lat[0] + g[1] * lat[1] + g[2] * lat[2] + g[3] * lat[3];
+            rate[f] = -zdot + g[0] * lat_v[0] + g[1] * lat_v[1] + g[2] * lat_v[2] + g[3] * lat_v[3];
+        }
+        // The mesh-frame lateral rates, which only friction reads.
+        let mut local = [0.0; 4];
+        if m.pair.has_friction {
+            for role in 0..2 {
+                let (u, w) = (lat_v[role], lat_v[2 + role]);
+                local[role] = ex[0] * u + ex[1] * w;
+                local[2 + role] = ey[0] * u + ey[1] * w;
+            }
+        }
+        let qdot = [
+            r.omega[rp],
+            r.omega[rg],
+            local[0],
+            local[1],
+            local[2],
+            local[3],
+        ];
+        let angle = m.angle_ratio * theta0 + m.phase_angle;
+        let mut f = [0.0; 6];
+        m.pair.mesh_into(angle, gap, rate, &qdot, false, &mut f);
+        r.torque[rp] += f[0];
+        r.torque[rg] += f[1];
+        for role in 0..2 {
+            if let Some(l) = m.lateral[role] {
+                let (a, c) = (f[2 + role], f[4 + role]);
+                fx[l] += a * ex[0] + c * ey[0];
+                fy[l] += a * ex[1] + c * ey[1];
+            }
+        }
+    }
+
+    /// Every rotor's speed (and, with loops, deviation) from the drive's speed `omega0`,
+    /// and its drag as the first of its loads.
+    #[inline(always)]
+    fn rotor_speeds<const LOOPS: bool>(
+        &self,
+        omega0: f64,
+        pos: &[f64],
+        vel: &[f64],
+        r: &mut Rotors<'_>,
+    ) {
+        let root = &self.rotors[self.root];
+        r.omega[self.root] = omega0;
+        r.torque[self.root] = -(root.drag_torque + root.viscous_drag * omega0);
+        for (i, st) in self.steps.iter().enumerate() {
+            let (q, v) = (pos[i], vel[i]);
+            let w = (st.k * r.omega[st.parent] + st.s * v) * st.inv;
+            r.omega[st.child] = w;
+            r.torque[st.child] = -(st.drag + st.viscous * w);
+            if LOOPS {
+                r.eps[st.child] = (st.k * r.eps[st.parent] + st.s * q) * st.inv;
+                r.eps_rate[st.child] = (st.k * r.eps_rate[st.parent] + st.s * v) * st.inv;
+            }
         }
     }
 }
