@@ -5,8 +5,10 @@ mod bad_input;
 mod coast_down;
 mod common;
 mod energy;
+mod imex;
 mod modes;
 mod phase;
+mod random;
 mod reduction;
 #[cfg(feature = "serde")]
 mod scenario;
