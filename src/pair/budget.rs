@@ -123,6 +123,27 @@ impl GearPair {
         per_period * (travelled / self.period - (2.0 * cycles + 1.0)).max(0.0)
     }
 
+    /// Refuses a prescribed motion whose ripple has more excitation cycles over the span
+    /// than the run has steps: no step resolves the drive (it would be aliased), and the
+    /// stop times, found one cycle at a time, would take as long as the cycles.
+    fn check_excitation_cycles(&self, span: f64, max_steps: usize) -> Result<()> {
+        let PinionDrive::Prescribed(m) = &self.drive else {
+            return Ok(());
+        };
+        let f = m.excitation_frequency();
+        let cycles = span * f;
+        if m.accel_amplitude() != 0.0 && !(cycles <= max_steps as f64) {
+            return Err(Error::invalid(
+                "excitation_frequency",
+                f,
+                format!(
+                    "gives {cycles:.3e} excitation cycles over the run, above max_steps = {max_steps}: no step resolves the drive"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Refuses a run over `[t0, t1]` that needs more than `max_steps` steps, or whose
     /// pinion angle would not resolve the mesh period, before any step is taken.
     pub(crate) fn check_budget(
@@ -152,6 +173,7 @@ impl GearPair {
                 ),
             ));
         }
+        self.check_excitation_cycles(span, max_steps)?;
         let fastest = self.fastest_rate();
         let steps = span * fastest.rate / STABLE_STEP;
         if adaptive && steps > budget {

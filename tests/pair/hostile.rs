@@ -156,6 +156,30 @@ fn a_ripple_beyond_the_step_budget_is_refused_up_front() {
     assert!(result.is_err(), "{result:?}");
 }
 
+/// From the rerun campaign: an excitation frequency of 1.2e38 Hz with a ripple that
+/// reverses the pinion (`A / w` above the mean speed) has 2.4e35 excitation cycles in 2 ms.
+/// The stop times were searched one cycle at a time (the run never ended); now more cycles
+/// than steps are refused before the first, under every method.
+#[test]
+fn more_excitation_cycles_than_steps_are_refused() {
+    let drive = PrescribedMotion::new(
+        3.298445478919771e-141,
+        1000.0,
+        1.1797479402737512e38,
+        2.220446049250313e-16,
+    )
+    .unwrap();
+    let pair = GearPair::builder().drive(drive).build().unwrap();
+    for method in [Method::Dopri5, Method::Dop853, Method::Rk4 { step: 1e-6 }] {
+        let sim = Simulation::new(2e-3).method(method).max_steps(20_000);
+        assert_names(pair.simulate(&sim), "excitation_frequency");
+    }
+    // 10 kHz over 2 ms is 20 cycles: a valid fast ripple still runs.
+    let drive = PrescribedMotion::new(0.0, 1e3, 1e4, 0.0).unwrap();
+    let pair = GearPair::builder().drive(drive).build().unwrap();
+    assert_finite(&pair.simulate(&Simulation::new(2e-3)).unwrap());
+}
+
 /// Defect 5: settings whose step budget cannot be met are refused before the first step.
 #[test]
 fn budgets_that_cannot_be_met_are_refused_up_front() {
