@@ -157,9 +157,15 @@ impl DionContact {
         let factor = (2.0 * eta).powf(1.0 - exponent);
         let at_backlash = (2.0 * eta).powf(exponent);
         if !(factor > 0.0 && factor <= MAX_FACTOR && at_backlash.is_normal()) {
+            // Blame whichever of the two is further (by ratio) from the paper's value.
+            let (name, value) = if (eta / 20e-6).ln().abs() > (exponent * 0.75).ln().abs() {
+                ("half_backlash", eta)
+            } else {
+                ("exponent", exponent)
+            };
             return Err(Error::invalid(
-                "exponent",
-                exponent,
+                name,
+                value,
                 format!(
                     "with a backlash of {} m the law's constant (2 eta)^(1 - Delta) = {factor} \
                      and (2 eta)^Delta = {at_backlash}: expected at most {MAX_FACTOR:e} and a \

@@ -4,6 +4,7 @@
 //! or memory budget up front, instead of failing after minutes or aborting on allocation.
 
 use super::builder::{C_NAMES, K_NAMES};
+use crate::contact::ContactModel;
 use crate::error::{Error, IntegrationError, Result};
 use crate::pair::{GearPair, PinionDrive};
 
@@ -87,7 +88,63 @@ impl GearPair {
                 }
             }
         }
+        let mesh = self.mesh_damping_rate();
+        if mesh.rate > fastest.rate {
+            fastest = mesh;
+        }
         fastest
+    }
+
+    /// The decay rate of the mesh damping `C_m` on the relative motion along the line of
+    /// action \[1/s\]: `C_m` times the sum of the inverse masses and of `R_b^2 / J` of each
+    /// integrated rotation, blamed on `C_m` or on the mass or inertia of the largest term.
+    fn mesh_damping_rate(&self) -> Rate {
+        let c = match &self.contact {
+            ContactModel::Dion(d) => d.damping(),
+            ContactModel::Linear(l) => l.damping(),
+            _ => 0.0,
+        };
+        let torque = matches!(self.drive, PinionDrive::Torque(_));
+        let terms = [
+            (
+                "pinion_mass",
+                self.mass[0],
+                1.0 / self.mass[0],
+                MASS_DEFAULTS[0],
+            ),
+            (
+                "gear_mass",
+                self.mass[1],
+                1.0 / self.mass[1],
+                MASS_DEFAULTS[1],
+            ),
+            (
+                "gear_inertia",
+                self.inertia[1],
+                self.rgb * self.rgb / self.inertia[1],
+                8.3602e-3,
+            ),
+            (
+                "pinion_inertia",
+                self.inertia[0],
+                if torque {
+                    self.rpb * self.rpb / self.inertia[0]
+                } else {
+                    0.0
+                },
+                4.3659e-4,
+            ),
+        ];
+        let sum: f64 = terms.iter().map(|t| t.2).sum();
+        let (name, value, _, default) = terms
+            .into_iter()
+            .fold(terms[0], |a, b| if b.2 > a.2 { b } else { a });
+        let blame = rate_of(("damping", c, 67.0), (name, value, default), false, "");
+        Rate {
+            rate: c * sum,
+            what: "mesh damping C_m (1/m_p + 1/m_g + R_b^2/J)",
+            ..blame
+        }
     }
 
     /// The largest pinion angle |theta_p| \[rad\] over `[t0, t1]` under a prescribed

@@ -493,9 +493,18 @@ impl GearPairBuilder {
         let peak = m.mean_speed().abs() + a / w;
         let peak_gear = peak / ratio;
         if !(peak * peak).is_finite() {
+            // Blame the larger part of the peak: the mean speed, or the ripple `A / w`
+            // (its amplitude, or a frequency low enough to make it large).
+            let (name, value) = if m.mean_speed().abs() >= a / w {
+                ("mean_speed", m.mean_speed())
+            } else if (a / 1000.0).abs().ln() >= (30.0 / m.excitation_frequency()).ln() {
+                ("accel_amplitude", a)
+            } else {
+                ("excitation_frequency", m.excitation_frequency())
+            };
             return Err(Error::invalid(
-                "drive",
-                m.mean_speed(),
+                name,
+                value,
                 format!(
                     "the peak pinion speed {} rad/s squared overflows",
                     Value::from(peak)

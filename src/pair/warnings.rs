@@ -7,8 +7,10 @@
 use std::f64::consts::PI;
 use std::fmt;
 
+use crate::contact::ContactModel;
 use crate::error::Value;
 use crate::pair::{GearPair, PinionDrive, Simulation};
+use crate::stiffness::StiffnessModel;
 
 /// Density of steel \[kg/m^3\], for the blank estimates of the warnings.
 const STEEL_DENSITY: f64 = 7850.0;
@@ -75,6 +77,8 @@ impl GearPair {
     /// - a mass whose steel disc of the pitch diameter would be thinner than one module or
     ///   wider than 500 modules (the face width it implies);
     /// - a bearing stiffness outside 1e4 to 1e12 N/m;
+    /// - a rectangular stiffness with `k_single > k_double`, or a Dion exponent outside 1
+    ///   to 3/2;
     /// - a pitch-line speed above 200 m/s, an excitation frequency outside 0.01 Hz to
     ///   100 kHz, or an initial pinion angle beyond 1000 rad (prescribed motion).
     ///
@@ -117,6 +121,7 @@ impl GearPair {
                 "outside 1e4 to 1e12 N/m, the range of real bearings and shafts".into()
             });
         }
+        self.mesh_warnings(&mut out);
         if let PinionDrive::Prescribed(m) = &self.drive {
             let v = m.mean_speed().abs() * radii[0];
             outside(
@@ -145,6 +150,35 @@ impl GearPair {
             });
         }
         out
+    }
+}
+
+impl GearPair {
+    /// The mesh's warnings: a single-pair stiffness above the double-pair one (one tooth
+    /// pair carrying the load stiffer than two), and a Dion exponent outside the physical
+    /// range 1 (line contact, linear) to 3/2 (Hertzian point contact).
+    fn mesh_warnings(&self, out: &mut Vec<Warning>) {
+        if let StiffnessModel::Rectangular(r) = self.stiffness() {
+            let (single, double) = (r.k_single(), r.k_double());
+            outside(
+                out,
+                ("k_single", single),
+                single / double,
+                (0.0, 1.0),
+                || {
+                    format!(
+                        "above k_double = {} N/m: one tooth pair in contact would be stiffer than two",
+                        Value::from(double)
+                    )
+                },
+            );
+        }
+        if let ContactModel::Dion(d) = self.contact() {
+            let e = d.exponent();
+            outside(out, ("exponent", e), e, (1.0, 1.5), || {
+                "outside 1 to 3/2, the range of the contact-type exponent (linear to Hertzian point contact)".into()
+            });
+        }
     }
 }
 

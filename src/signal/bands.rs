@@ -215,7 +215,9 @@ impl Spectrum {
     ///
     /// As [`band_energy`](Self::band_energy).
     pub fn band_amplitude(&self, f_lo: f64, f_hi: f64) -> Result<f64> {
-        Ok((2.0 * self.band_energy(f_lo, f_hi)?).sqrt())
+        // `sqrt(2 E)` as `sqrt(E) sqrt(2)`: `2 E` overflows for a finite energy above
+        // `f64::MAX / 2`.
+        Ok(self.band_energy(f_lo, f_hi)?.sqrt() * std::f64::consts::SQRT_2)
     }
 
     /// Index of the bin nearest to `frequency` \[Hz\].

@@ -27,6 +27,26 @@ fn overflowing_band_energy_is_an_error() {
     assert!(e.is_finite() && e > 0.0, "{e}");
 }
 
+/// From the rerun campaign: a band energy above `f64::MAX / 2` is finite, but the band
+/// amplitude `sqrt(2 E)` overflowed to `Ok(inf)`.
+#[test]
+fn the_band_amplitude_of_a_finite_band_energy_is_finite() {
+    let s = amplitude_spectrum(
+        &[-4.78449414439104e154, -0.175, -0.078, 0.0375],
+        1e3,
+        Window::Rectangular,
+        false,
+    )
+    .unwrap();
+    let e = s.band_energy(0.0, 200.0).unwrap();
+    assert!(e > f64::MAX / 2.0 && e.is_finite(), "{e:e}");
+    let a = s.band_amplitude(0.0, 200.0).unwrap();
+    assert!(
+        (a / e.sqrt() - std::f64::consts::SQRT_2).abs() < 1e-12,
+        "{a:e}"
+    );
+}
+
 /// A response of 0.1 s at 1 kHz with one impact per flank.
 fn response() -> Response {
     let mut r = Response::new(1e3);

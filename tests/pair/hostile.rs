@@ -208,6 +208,52 @@ fn budgets_that_cannot_be_met_are_refused_up_front() {
     assert_too_many_steps_at_start(rpm.simulate(&Simulation::new(0.01)));
 }
 
+/// A mesh damping of 2e264 N s/m decays the relative motion at about 3.5e264 1/s: the
+/// up-front step estimate counts it and refuses the run at once, naming the damping.
+#[test]
+fn a_huge_mesh_damping_is_refused_up_front() {
+    let law = geardyn::DionContact::new(20e-6, 1e-6, 4.0 / 3.0, 2e264).unwrap();
+    let pair = GearPair::builder().contact(law).build().unwrap();
+    assert_names(pair.simulate(&Simulation::new(0.01)), "damping");
+    // Under an applied torque too.
+    let law = geardyn::DionContact::new(20e-6, 1e-6, 4.0 / 3.0, 2e12).unwrap();
+    let pair = GearPair::builder()
+        .contact(law)
+        .drive(PinionDrive::torque(|_| 1.0))
+        .build()
+        .unwrap();
+    assert_names(
+        pair.simulate(&Simulation::new(0.01).max_steps(1000)),
+        "damping",
+    );
+    // The paper's damping is far from the bearings' rate: the paper's run is unchanged.
+    assert!(GearPair::table1().simulate(&Simulation::new(1e-3)).is_ok());
+}
+
+/// `k_single > k_double` and a Dion exponent outside 1 to 3/2 build and run, with a
+/// warning naming the parameter.
+#[test]
+fn doubtful_mesh_parameters_are_warned_about() {
+    let g = GearGeometry::table1();
+    let swapped = geardyn::RectangularStiffness::new(&g, 6.2e8, 10.3e8).unwrap();
+    let pair = GearPair::builder().stiffness(swapped).build().unwrap();
+    let w = pair.warnings();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert_eq!(w[0].parameter, "k_single");
+    assert!(w[0].to_string().contains("stiffer than two"), "{}", w[0]);
+    for (exponent, warned) in [(1.0, false), (1.5, false), (2.0, true), (10.0, true)] {
+        let law = geardyn::DionContact::new(20e-6, 1e-6, exponent, 67.0).unwrap();
+        let pair = GearPair::builder().contact(law).build().unwrap();
+        let w = pair.warnings();
+        assert_eq!(
+            w.iter().any(|w| w.parameter == "exponent"),
+            warned,
+            "{exponent}: {w:?}"
+        );
+    }
+    assert!(GearPair::table1().warnings().is_empty());
+}
+
 /// Defect 5: the parameters of the campaigns that ran 3-7 s each before failing.
 #[test]
 fn absurd_parameters_fail_at_once() {
@@ -295,6 +341,24 @@ fn scenario_errors_name_the_right_key() {
     assert_names(load("backlash = 40e-6", "backlash = 1e-7"), "mesh.backlash");
     // A huge t_end is the end time's fault.
     assert_names(load("t_end = 0.2", "t_end = 1e300"), "run.t_end");
+    // From the rerun campaign: a huge ripple amplitude was blamed on `drive` with the
+    // mean speed as its value; a huge backlash on the contact exponent.
+    assert_names(
+        load("accel_amplitude = 1000.0", "accel_amplitude = 9.679e269"),
+        "drive.accel_amplitude",
+    );
+    assert_names(
+        load("mean_speed_rpm = 1000.0", "mean_speed_rpm = 1e160"),
+        "drive.mean_speed_rpm",
+    );
+    assert_names(
+        load("backlash = 40e-6", "backlash = 1.7976931348623157e308"),
+        "mesh.backlash",
+    );
+    assert_names(
+        load("exponent = 1.3333333333333333", "exponent = 400"),
+        "mesh.exponent",
+    );
     let e = load("t_end = 0.2", "t_end = 1e308").unwrap_err();
     assert!(
         e.to_string().len() < 300 && !e.to_string().contains("00000000"),

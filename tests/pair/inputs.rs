@@ -88,7 +88,7 @@ fn builder_rejects_fields_whose_derived_values_overflow() {
     rejects(
         b().drive(PrescribedMotion::new(1e200, 0.0, 30.0, 0.0).unwrap())
             .build(),
-        "drive",
+        "mean_speed",
     );
     let g = GearGeometry::table1();
     rejects(

@@ -47,12 +47,19 @@ fn a_span_with_more_jumps_than_the_step_budget_fails_at_once() {
 #[test]
 fn drives_whose_energy_overflows_do_not_build() {
     // Faster still, the pair's kinetic energy is not a number: the builder says so.
-    for motion in [
-        PrescribedMotion::new(1e300, 0.0, 30.0, 0.0).unwrap(),
-        PrescribedMotion::new(1.0, 1e308, 30.0, 0.0).unwrap(),
+    // The error names the larger part of the peak speed: the mean, or the ripple.
+    for (motion, expected) in [
+        (
+            PrescribedMotion::new(1e300, 0.0, 30.0, 0.0).unwrap(),
+            "mean_speed",
+        ),
+        (
+            PrescribedMotion::new(1.0, 1e308, 30.0, 0.0).unwrap(),
+            "accel_amplitude",
+        ),
     ] {
         match GearPair::builder().drive(motion).build() {
-            Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, "drive"),
+            Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, expected),
             other => panic!("{:?}", other.map(|_| ())),
         }
     }
