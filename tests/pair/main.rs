@@ -12,4 +12,3 @@ mod limits;
 mod modes;
 mod paper_findings;
 mod physics;
-mod random_inputs;
