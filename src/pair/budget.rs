@@ -55,6 +55,10 @@ fn rate_of(
     }
 }
 
+/// The fastest rate of the paper's pair \[1/s\]: bearing damping over the pinion mass,
+/// `1.8e5 / 0.96`.
+const PAPER_RATE: f64 = 1.875e5;
+
 const MASS_NAMES: [&str; 2] = ["pinion_mass", "gear_mass"];
 const MASS_DEFAULTS: [f64; 2] = [0.96, 2.88];
 
@@ -234,9 +238,16 @@ impl GearPair {
         let fastest = self.fastest_rate();
         let steps = span * fastest.rate / STABLE_STEP;
         if adaptive && steps > budget {
+            // A pair whose rates are those of a real one (at most 100 times the paper's
+            // fastest, 1.9e5 1/s) cannot run that long: the end time is to blame.
+            let (name, value) = if fastest.rate <= 100.0 * PAPER_RATE {
+                ("t_end", t1)
+            } else {
+                (fastest.name, fastest.value)
+            };
             return Err(Error::invalid(
-                fastest.name,
-                fastest.value,
+                name,
+                value,
                 format!(
                     "{} = {:.3e} 1/s needs at least {steps:.3e} explicit steps over the run, above max_steps = {max_steps}",
                     fastest.what, fastest.rate

@@ -358,11 +358,19 @@ impl GearPairBuilder {
         let has_friction = self.friction.coefficient() > 0.0;
         let eta = self.contact.half_backlash();
         if !(2.0 * eta <= geometry.module()) {
+            // Blame the one further (by ratio) from the paper's: 40 um and 2 mm.
+            let module_off = (geometry.module() / 2e-3).ln().abs() > (eta / 20e-6).ln().abs();
+            let (name, value) = if module_off {
+                ("module", geometry.module())
+            } else {
+                ("half_backlash", eta)
+            };
             return Err(Error::invalid(
-                "half_backlash",
-                eta,
+                name,
+                value,
                 format!(
-                    "the full backlash exceeds the module {} m: the teeth would not mesh",
+                    "the full backlash {} m exceeds the module {} m: the teeth would not mesh",
+                    Value::from(2.0 * eta),
                     Value::from(geometry.module())
                 ),
             ));
@@ -522,9 +530,14 @@ impl GearPairBuilder {
         finite("shaft_damping", cs, cs * peak, "C_s (peak speed)")?;
         // The gear's acceleration from the shaft damping, as the right-hand side
         // computes it.
+        let (name, value) = if (cs / 0.025).ln().abs() > (jg / 8.3602e-3).ln().abs() {
+            ("shaft_damping", cs)
+        } else {
+            ("gear_inertia", jg)
+        };
         finite(
-            "gear_inertia",
-            jg,
+            name,
+            value,
             cs * peak_gear / jg,
             "C_s (peak gear speed) / J_g",
         )?;

@@ -142,6 +142,7 @@ pub(super) fn key_at(text: &str, pos: usize) -> String {
     let line = text[start..end].trim();
     if !line.starts_with('[')
         && let Some((field, _)) = line.split_once('=')
+        && !field.trim().is_empty()
     {
         let field = field.trim();
         let key = if section.is_empty() || SECTIONS.contains(&field) {

@@ -359,6 +359,19 @@ fn scenario_errors_name_the_right_key() {
         load("exponent = 1.3333333333333333", "exponent = 400"),
         "mesh.exponent",
     );
+    // A huge shaft damping was blamed on the gear inertia, a tiny module on the backlash
+    // (which exceeds it), and a long run on the bearing damping (the fastest rate).
+    assert_names(
+        load("shaft_damping = 0.025", "shaft_damping = 1.5276e305"),
+        "gear_load.shaft_damping",
+    );
+    assert_names(load("module = 2e-3", "module = 3.43e-6"), "gears.module");
+    assert_names(load("t_end = 0.2", "t_end = 1957.5"), "run.t_end");
+    // A line with an empty key names its section (or the top level), never `` ``.
+    let e = Scenario::from_toml(&format!("= 1\n{paper}")).unwrap_err();
+    assert_eq!(name_of(&e), "(top level)", "{e}");
+    let e = Scenario::from_toml(&paper.replacen("[run]", "[run]\n= 1", 1)).unwrap_err();
+    assert_eq!(name_of(&e), "run", "{e}");
     let e = load("t_end = 0.2", "t_end = 1e308").unwrap_err();
     assert!(
         e.to_string().len() < 300 && !e.to_string().contains("00000000"),
