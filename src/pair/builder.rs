@@ -235,7 +235,7 @@ impl GearPairBuilder {
     /// it out (an inertia far from that of a solid disc of the gear's mass and pitch
     /// diameter, a face width implied by the mass below 1 or above 500 modules, a bearing
     /// stiffness outside 1e4 to 1e12 N/m, a pitch-line speed above 200 m/s, an excitation
-    /// outside 0.01 Hz to 100 kHz).
+    /// outside 0.01 Hz to 100 kHz, `k_single > k_double`, a Dion exponent outside 1 to 3/2).
     ///
     /// The constructors bound the rest: module 1 um to 10 m (see [`GearGeometry::new`]),
     /// mesh stiffness at most `1e15 N/m`, friction coefficient at most
