@@ -167,9 +167,9 @@ impl DionContact {
                 name,
                 value,
                 format!(
-                    "with a backlash of {} m the law's constant (2 eta)^(1 - Delta) = {factor} \
-                     and (2 eta)^Delta = {at_backlash}: expected at most {MAX_FACTOR:e} and a \
-                     normal number, else the contact force overflows or underflows",
+                    "with a backlash of {} m the law's constant (2 eta)^(1 - Delta) = \
+                     {factor:.3e} and (2 eta)^Delta = {at_backlash:.3e}: expected at most \
+                     {MAX_FACTOR:e} and a normal number (the force would overflow)",
                     2.0 * eta
                 ),
             ));

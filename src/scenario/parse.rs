@@ -116,7 +116,8 @@ pub(super) fn schema_error_at(path: &str, message: &str, location: &str) -> Erro
 
 /// A key cut to [`MAX_QUOTED`] characters per dotted part.
 pub(super) fn shorten_key(key: &str) -> String {
-    key.split('.')
+    let key = key
+        .split('.')
         .map(|part| {
             if part.chars().count() > MAX_QUOTED {
                 format!("{}...", part.chars().take(MAX_QUOTED).collect::<String>())
@@ -125,7 +126,16 @@ pub(super) fn shorten_key(key: &str) -> String {
             }
         })
         .collect::<Vec<_>>()
-        .join(".")
+        .join(".");
+    // Many short parts are as long as one long one: cut the whole key too.
+    if key.chars().count() > 2 * MAX_QUOTED {
+        format!(
+            "{}...",
+            key.chars().take(2 * MAX_QUOTED).collect::<String>()
+        )
+    } else {
+        key
+    }
 }
 
 /// The dotted key at byte `pos` of `text` for a syntax error: the key on that line in its

@@ -32,6 +32,8 @@ const NAMES: &[&str] = &[
     "max_steps",
     "step",
     "module",
+    // The mesh damping, when the step estimate blames it.
+    "damping",
 ];
 
 #[derive(Debug, Clone)]

@@ -386,6 +386,16 @@ fn scenario_errors_name_the_right_key() {
     // A parse error keeps its line and column.
     let e = Scenario::from_toml(&paper.replacen("t_end = 0.2", "t_end = = 0.2", 1)).unwrap_err();
     assert!(e.to_string().contains("line"), "{e}");
+    // From the coverage-guided loader fuzzing: a key of hundreds of short dotted parts on
+    // a line with a syntax error came back whole (each part was cut, not the key).
+    let dotted = format!("{}x = = 1", " .i".repeat(150));
+    let e =
+        Scenario::from_toml(&paper.replacen("[run]", &format!("[run]\n{dotted}"), 1)).unwrap_err();
+    assert!(
+        e.to_string().len() < 300,
+        "{} bytes: {e}",
+        e.to_string().len()
+    );
     // A long string value is cut.
     let long = format!("integrator = \"{}\"", "x".repeat(100_000));
     let e = Scenario::from_toml(&paper.replacen("integrator = \"dopri5\"", &long, 1)).unwrap_err();
