@@ -4,6 +4,7 @@
 //! or memory budget up front, instead of failing after minutes or aborting on allocation.
 
 use super::builder::{C_NAMES, K_NAMES};
+use crate::contact::ContactModel;
 use crate::error::{Error, IntegrationError, Result};
 use crate::pair::{GearPair, PinionDrive};
 
@@ -54,6 +55,10 @@ fn rate_of(
     }
 }
 
+/// The fastest rate of the paper's pair \[1/s\]: bearing damping over the pinion mass,
+/// `1.8e5 / 0.96`.
+const PAPER_RATE: f64 = 1.875e5;
+
 const MASS_NAMES: [&str; 2] = ["pinion_mass", "gear_mass"];
 const MASS_DEFAULTS: [f64; 2] = [0.96, 2.88];
 
@@ -87,7 +92,63 @@ impl GearPair {
                 }
             }
         }
+        let mesh = self.mesh_damping_rate();
+        if mesh.rate > fastest.rate {
+            fastest = mesh;
+        }
         fastest
+    }
+
+    /// The decay rate of the mesh damping `C_m` on the relative motion along the line of
+    /// action \[1/s\]: `C_m` times the sum of the inverse masses and of `R_b^2 / J` of each
+    /// integrated rotation, blamed on `C_m` or on the mass or inertia of the largest term.
+    fn mesh_damping_rate(&self) -> Rate {
+        let c = match &self.contact {
+            ContactModel::Dion(d) => d.damping(),
+            ContactModel::Linear(l) => l.damping(),
+            _ => 0.0,
+        };
+        let torque = matches!(self.drive, PinionDrive::Torque(_));
+        let terms = [
+            (
+                "pinion_mass",
+                self.mass[0],
+                1.0 / self.mass[0],
+                MASS_DEFAULTS[0],
+            ),
+            (
+                "gear_mass",
+                self.mass[1],
+                1.0 / self.mass[1],
+                MASS_DEFAULTS[1],
+            ),
+            (
+                "gear_inertia",
+                self.inertia[1],
+                self.rgb * self.rgb / self.inertia[1],
+                8.3602e-3,
+            ),
+            (
+                "pinion_inertia",
+                self.inertia[0],
+                if torque {
+                    self.rpb * self.rpb / self.inertia[0]
+                } else {
+                    0.0
+                },
+                4.3659e-4,
+            ),
+        ];
+        let sum: f64 = terms.iter().map(|t| t.2).sum();
+        let (name, value, _, default) = terms
+            .into_iter()
+            .fold(terms[0], |a, b| if b.2 > a.2 { b } else { a });
+        let blame = rate_of(("damping", c, 67.0), (name, value, default), false, "");
+        Rate {
+            rate: c * sum,
+            what: "mesh damping C_m (1/m_p + 1/m_g + R_b^2/J)",
+            ..blame
+        }
     }
 
     /// The largest pinion angle |theta_p| \[rad\] over `[t0, t1]` under a prescribed
@@ -123,6 +184,27 @@ impl GearPair {
         per_period * (travelled / self.period - (2.0 * cycles + 1.0)).max(0.0)
     }
 
+    /// Refuses a prescribed motion whose ripple has more excitation cycles over the span
+    /// than the run has steps: no step resolves the drive (it would be aliased), and the
+    /// stop times, found one cycle at a time, would take as long as the cycles.
+    fn check_excitation_cycles(&self, span: f64, max_steps: usize) -> Result<()> {
+        let PinionDrive::Prescribed(m) = &self.drive else {
+            return Ok(());
+        };
+        let f = m.excitation_frequency();
+        let cycles = span * f;
+        if m.accel_amplitude() != 0.0 && !(cycles <= max_steps as f64) {
+            return Err(Error::invalid(
+                "excitation_frequency",
+                f,
+                format!(
+                    "gives {cycles:.3e} excitation cycles over the run, above max_steps = {max_steps}: no step resolves the drive"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Refuses a run over `[t0, t1]` that needs more than `max_steps` steps, or whose
     /// pinion angle would not resolve the mesh period, before any step is taken.
     pub(crate) fn check_budget(
@@ -152,12 +234,20 @@ impl GearPair {
                 ),
             ));
         }
+        self.check_excitation_cycles(span, max_steps)?;
         let fastest = self.fastest_rate();
         let steps = span * fastest.rate / STABLE_STEP;
         if adaptive && steps > budget {
+            // A pair whose rates are those of a real one (at most 100 times the paper's
+            // fastest, 1.9e5 1/s) cannot run that long: the end time is to blame.
+            let (name, value) = if fastest.rate <= 100.0 * PAPER_RATE {
+                ("t_end", t1)
+            } else {
+                (fastest.name, fastest.value)
+            };
             return Err(Error::invalid(
-                fastest.name,
-                fastest.value,
+                name,
+                value,
                 format!(
                     "{} = {:.3e} 1/s needs at least {steps:.3e} explicit steps over the run, above max_steps = {max_steps}",
                     fastest.what, fastest.rate

@@ -235,7 +235,7 @@ impl GearPairBuilder {
     /// it out (an inertia far from that of a solid disc of the gear's mass and pitch
     /// diameter, a face width implied by the mass below 1 or above 500 modules, a bearing
     /// stiffness outside 1e4 to 1e12 N/m, a pitch-line speed above 200 m/s, an excitation
-    /// outside 0.01 Hz to 100 kHz).
+    /// outside 0.01 Hz to 100 kHz, `k_single > k_double`, a Dion exponent outside 1 to 3/2).
     ///
     /// The constructors bound the rest: module 1 um to 10 m (see [`GearGeometry::new`]),
     /// mesh stiffness at most `1e15 N/m`, friction coefficient at most
@@ -358,11 +358,19 @@ impl GearPairBuilder {
         let has_friction = self.friction.coefficient() > 0.0;
         let eta = self.contact.half_backlash();
         if !(2.0 * eta <= geometry.module()) {
+            // Blame the one further (by ratio) from the paper's: 40 um and 2 mm.
+            let module_off = (geometry.module() / 2e-3).ln().abs() > (eta / 20e-6).ln().abs();
+            let (name, value) = if module_off {
+                ("module", geometry.module())
+            } else {
+                ("half_backlash", eta)
+            };
             return Err(Error::invalid(
-                "half_backlash",
-                eta,
+                name,
+                value,
                 format!(
-                    "the full backlash exceeds the module {} m: the teeth would not mesh",
+                    "the full backlash {} m exceeds the module {} m: the teeth would not mesh",
+                    Value::from(2.0 * eta),
                     Value::from(geometry.module())
                 ),
             ));
@@ -493,9 +501,18 @@ impl GearPairBuilder {
         let peak = m.mean_speed().abs() + a / w;
         let peak_gear = peak / ratio;
         if !(peak * peak).is_finite() {
+            // Blame the larger part of the peak: the mean speed, or the ripple `A / w`
+            // (its amplitude, or a frequency low enough to make it large).
+            let (name, value) = if m.mean_speed().abs() >= a / w {
+                ("mean_speed", m.mean_speed())
+            } else if (a / 1000.0).abs().ln() >= (30.0 / m.excitation_frequency()).ln() {
+                ("accel_amplitude", a)
+            } else {
+                ("excitation_frequency", m.excitation_frequency())
+            };
             return Err(Error::invalid(
-                "drive",
-                m.mean_speed(),
+                name,
+                value,
                 format!(
                     "the peak pinion speed {} rad/s squared overflows",
                     Value::from(peak)
@@ -513,9 +530,14 @@ impl GearPairBuilder {
         finite("shaft_damping", cs, cs * peak, "C_s (peak speed)")?;
         // The gear's acceleration from the shaft damping, as the right-hand side
         // computes it.
+        let (name, value) = if (cs / 0.025).ln().abs() > (jg / 8.3602e-3).ln().abs() {
+            ("shaft_damping", cs)
+        } else {
+            ("gear_inertia", jg)
+        };
         finite(
-            "gear_inertia",
-            jg,
+            name,
+            value,
             cs * peak_gear / jg,
             "C_s (peak gear speed) / J_g",
         )?;

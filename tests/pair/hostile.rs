@@ -156,6 +156,30 @@ fn a_ripple_beyond_the_step_budget_is_refused_up_front() {
     assert!(result.is_err(), "{result:?}");
 }
 
+/// From the rerun campaign: an excitation frequency of 1.2e38 Hz with a ripple that
+/// reverses the pinion (`A / w` above the mean speed) has 2.4e35 excitation cycles in 2 ms.
+/// The stop times were searched one cycle at a time (the run never ended); now more cycles
+/// than steps are refused before the first, under every method.
+#[test]
+fn more_excitation_cycles_than_steps_are_refused() {
+    let drive = PrescribedMotion::new(
+        3.298445478919771e-141,
+        1000.0,
+        1.1797479402737512e38,
+        2.220446049250313e-16,
+    )
+    .unwrap();
+    let pair = GearPair::builder().drive(drive).build().unwrap();
+    for method in [Method::Dopri5, Method::Dop853, Method::Rk4 { step: 1e-6 }] {
+        let sim = Simulation::new(2e-3).method(method).max_steps(20_000);
+        assert_names(pair.simulate(&sim), "excitation_frequency");
+    }
+    // 10 kHz over 2 ms is 20 cycles: a valid fast ripple still runs.
+    let drive = PrescribedMotion::new(0.0, 1e3, 1e4, 0.0).unwrap();
+    let pair = GearPair::builder().drive(drive).build().unwrap();
+    assert_finite(&pair.simulate(&Simulation::new(2e-3)).unwrap());
+}
+
 /// Defect 5: settings whose step budget cannot be met are refused before the first step.
 #[test]
 fn budgets_that_cannot_be_met_are_refused_up_front() {
@@ -182,6 +206,52 @@ fn budgets_that_cannot_be_met_are_refused_up_front() {
         .build()
         .unwrap();
     assert_too_many_steps_at_start(rpm.simulate(&Simulation::new(0.01)));
+}
+
+/// A mesh damping of 2e264 N s/m decays the relative motion at about 3.5e264 1/s: the
+/// up-front step estimate counts it and refuses the run at once, naming the damping.
+#[test]
+fn a_huge_mesh_damping_is_refused_up_front() {
+    let law = geardyn::DionContact::new(20e-6, 1e-6, 4.0 / 3.0, 2e264).unwrap();
+    let pair = GearPair::builder().contact(law).build().unwrap();
+    assert_names(pair.simulate(&Simulation::new(0.01)), "damping");
+    // Under an applied torque too.
+    let law = geardyn::DionContact::new(20e-6, 1e-6, 4.0 / 3.0, 2e12).unwrap();
+    let pair = GearPair::builder()
+        .contact(law)
+        .drive(PinionDrive::torque(|_| 1.0))
+        .build()
+        .unwrap();
+    assert_names(
+        pair.simulate(&Simulation::new(0.01).max_steps(1000)),
+        "damping",
+    );
+    // The paper's damping is far from the bearings' rate: the paper's run is unchanged.
+    assert!(GearPair::table1().simulate(&Simulation::new(1e-3)).is_ok());
+}
+
+/// `k_single > k_double` and a Dion exponent outside 1 to 3/2 build and run, with a
+/// warning naming the parameter.
+#[test]
+fn doubtful_mesh_parameters_are_warned_about() {
+    let g = GearGeometry::table1();
+    let swapped = geardyn::RectangularStiffness::new(&g, 6.2e8, 10.3e8).unwrap();
+    let pair = GearPair::builder().stiffness(swapped).build().unwrap();
+    let w = pair.warnings();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert_eq!(w[0].parameter, "k_single");
+    assert!(w[0].to_string().contains("stiffer than two"), "{}", w[0]);
+    for (exponent, warned) in [(1.0, false), (1.5, false), (2.0, true), (10.0, true)] {
+        let law = geardyn::DionContact::new(20e-6, 1e-6, exponent, 67.0).unwrap();
+        let pair = GearPair::builder().contact(law).build().unwrap();
+        let w = pair.warnings();
+        assert_eq!(
+            w.iter().any(|w| w.parameter == "exponent"),
+            warned,
+            "{exponent}: {w:?}"
+        );
+    }
+    assert!(GearPair::table1().warnings().is_empty());
 }
 
 /// Defect 5: the parameters of the campaigns that ran 3-7 s each before failing.
@@ -271,6 +341,37 @@ fn scenario_errors_name_the_right_key() {
     assert_names(load("backlash = 40e-6", "backlash = 1e-7"), "mesh.backlash");
     // A huge t_end is the end time's fault.
     assert_names(load("t_end = 0.2", "t_end = 1e300"), "run.t_end");
+    // From the rerun campaign: a huge ripple amplitude was blamed on `drive` with the
+    // mean speed as its value; a huge backlash on the contact exponent.
+    assert_names(
+        load("accel_amplitude = 1000.0", "accel_amplitude = 9.679e269"),
+        "drive.accel_amplitude",
+    );
+    assert_names(
+        load("mean_speed_rpm = 1000.0", "mean_speed_rpm = 1e160"),
+        "drive.mean_speed_rpm",
+    );
+    assert_names(
+        load("backlash = 40e-6", "backlash = 1.7976931348623157e308"),
+        "mesh.backlash",
+    );
+    assert_names(
+        load("exponent = 1.3333333333333333", "exponent = 400"),
+        "mesh.exponent",
+    );
+    // A huge shaft damping was blamed on the gear inertia, a tiny module on the backlash
+    // (which exceeds it), and a long run on the bearing damping (the fastest rate).
+    assert_names(
+        load("shaft_damping = 0.025", "shaft_damping = 1.5276e305"),
+        "gear_load.shaft_damping",
+    );
+    assert_names(load("module = 2e-3", "module = 3.43e-6"), "gears.module");
+    assert_names(load("t_end = 0.2", "t_end = 1957.5"), "run.t_end");
+    // A line with an empty key names its section (or the top level), never `` ``.
+    let e = Scenario::from_toml(&format!("= 1\n{paper}")).unwrap_err();
+    assert_eq!(name_of(&e), "(top level)", "{e}");
+    let e = Scenario::from_toml(&paper.replacen("[run]", "[run]\n= 1", 1)).unwrap_err();
+    assert_eq!(name_of(&e), "run", "{e}");
     let e = load("t_end = 0.2", "t_end = 1e308").unwrap_err();
     assert!(
         e.to_string().len() < 300 && !e.to_string().contains("00000000"),
@@ -285,6 +386,16 @@ fn scenario_errors_name_the_right_key() {
     // A parse error keeps its line and column.
     let e = Scenario::from_toml(&paper.replacen("t_end = 0.2", "t_end = = 0.2", 1)).unwrap_err();
     assert!(e.to_string().contains("line"), "{e}");
+    // From the coverage-guided loader fuzzing: a key of hundreds of short dotted parts on
+    // a line with a syntax error came back whole (each part was cut, not the key).
+    let dotted = format!("{}x = = 1", " .i".repeat(150));
+    let e =
+        Scenario::from_toml(&paper.replacen("[run]", &format!("[run]\n{dotted}"), 1)).unwrap_err();
+    assert!(
+        e.to_string().len() < 300,
+        "{} bytes: {e}",
+        e.to_string().len()
+    );
     // A long string value is cut.
     let long = format!("integrator = \"{}\"", "x".repeat(100_000));
     let e = Scenario::from_toml(&paper.replacen("integrator = \"dopri5\"", &long, 1)).unwrap_err();

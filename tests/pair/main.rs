@@ -14,4 +14,3 @@ mod modes;
 mod output;
 mod paper_findings;
 mod physics;
-mod random_inputs;
