@@ -61,6 +61,8 @@ use parse::{schema_error, schema_error_at, syntax_error};
 /// backlash = 40e-6              # [m], the full backlash (eta is half of it)
 /// smoothing = 1e-6              # [m], eps
 /// exponent = 1.3333333333333333 # Delta
+/// # transition_fraction = 0.1   # optional, "iso6336" only: ramps of this fraction of the
+///                               # mesh cycle in place of the stiffness jumps
 ///
 /// [friction]
 /// coefficient = 0.0
@@ -152,6 +154,7 @@ impl Scenario {
                 backlash: 40e-6,
                 smoothing: 1e-6,
                 exponent: 4.0 / 3.0,
+                transition_fraction: None,
             },
             friction: Friction {
                 coefficient: 0.0,
@@ -340,6 +343,12 @@ impl Scenario {
             d.theta_p0,
         )
         .map_err(in_scenario)?;
+        if m.transition_fraction.is_some() && m.stiffness_model != StiffnessModelName::Iso6336 {
+            return Err(Error::Scenario {
+                key: "mesh.transition_fraction".to_string(),
+                reason: "ramped transitions need stiffness_model = \"iso6336\"".to_string(),
+            });
+        }
         let mut excitation = None;
         let stiffness: StiffnessModel = match m.stiffness_model {
             StiffnessModelName::TimeVarying => {
@@ -359,6 +368,7 @@ impl Scenario {
                     self.material.as_ref(),
                     self.blank.as_ref(),
                     self.modification.as_ref(),
+                    m.transition_fraction,
                 )?;
                 excitation = te;
                 k

@@ -89,6 +89,10 @@ pub struct Mesh {
     pub smoothing: f64,
     /// Contact exponent `Delta`.
     pub exponent: f64,
+    /// Width of the linear ramps that replace the jumps of the `"iso6336"` curve, as a
+    /// fraction of the mesh cycle (optional; absent: the rectangular curve with jumps).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transition_fraction: Option<f64>,
 }
 
 /// Load sharing of a scenario.

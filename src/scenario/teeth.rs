@@ -5,11 +5,11 @@ use serde::{Deserialize, Serialize};
 
 use super::keys::in_scenario;
 use crate::analysis::relieved_mesh;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Value};
 use crate::geometry::{GearBlank, GearGeometry, Material};
 use crate::stiffness::{
     Iso6336Stiffness, PotentialEnergyStiffness, ReliefShape, StaticTransmissionError,
-    StiffnessModel, TipRelief,
+    StiffnessModel, TabulatedStiffness, TipRelief,
 };
 
 /// `[material]`: one material for both gears (default: steel, 206 GPa, 0.3, 7810 kg/m^3).
@@ -82,13 +82,15 @@ fn key(e: Error, section: &str) -> Error {
     }
 }
 
-/// The stiffness model computed from the teeth: PE when `potential_energy`, else ISO.
+/// The stiffness model computed from the teeth: PE when `potential_energy`, else ISO, with
+/// ramps of `transition` mesh cycles in place of its jumps if given.
 pub(super) fn tooth_stiffness(
     potential_energy: bool,
     geometry: &GearGeometry,
     material: Option<&MaterialSection>,
     blank: Option<&BlankSection>,
     modification: Option<&ModificationSection>,
+    transition: Option<f64>,
 ) -> Result<(StiffnessModel, Option<StaticTransmissionError>)> {
     let material = match material {
         Some(m) => Material::new(m.youngs_modulus, m.poisson_ratio, m.density)
@@ -121,7 +123,10 @@ pub(super) fn tooth_stiffness(
         }
         let iso =
             Iso6336Stiffness::new(geometry, blanks, [material; 2]).map_err(|e| key(e, "blank"))?;
-        return Ok((iso.into(), None));
+        return match transition {
+            None => Ok((iso.into(), None)),
+            Some(fraction) => Ok((trapezoid(&iso, geometry, fraction)?.into(), None)),
+        };
     }
     let pe = PotentialEnergyStiffness::new(geometry, blanks, [material; 2])
         .map_err(|e| key(e, "blank"))?;
@@ -145,4 +150,29 @@ pub(super) fn tooth_stiffness(
     )
     .map_err(|e| key(e, "modification"))?;
     Ok((k.into(), Some(te)))
+}
+
+/// The ISO curve `iso` with ramps `fraction` of the mesh cycle wide in place of its jumps.
+fn trapezoid(
+    iso: &Iso6336Stiffness,
+    geometry: &GearGeometry,
+    fraction: f64,
+) -> Result<TabulatedStiffness> {
+    let tm = geometry.mesh_angle();
+    let dz = geometry.double_contact_angle();
+    let widest = dz.min(tm - dz) / tm;
+    if !(fraction > 0.0 && fraction < widest) {
+        return Err(Error::Scenario {
+            key: "mesh.transition_fraction".to_string(),
+            reason: format!(
+                "expected a fraction of the mesh cycle in (0, {widest:.4}), so that a ramp fits \
+                 inside each contact zone, got {}",
+                Value::from(fraction)
+            ),
+        });
+    }
+    iso.trapezoidal(fraction * tm).map_err(|e| Error::Scenario {
+        key: "mesh.transition_fraction".to_string(),
+        reason: e.to_string(),
+    })
 }

@@ -228,3 +228,64 @@ fn contact_energy_uses_the_gap_less_the_transmission_error() {
     // and not the energy at the raw gap
     assert!(plain.energy(0.0, &y).contact[0] > 2.0 * with_te.contact[0]);
 }
+
+/// `transition_fraction` under `"iso6336"` puts ramps of that fraction of the mesh cycle in
+/// place of the ISO curve's jumps: the mid level at each jump, halfway up a ramp a quarter
+/// width after it, the rectangle's levels between ramps, no stop times; any other model
+/// or a ramp wider than a contact zone is an error naming the key.
+#[cfg(feature = "serde")]
+#[test]
+fn scenario_iso_curve_with_ramped_transitions() {
+    use geardyn::{Iso6336Stiffness, Material, Scenario};
+    let paper = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/scenarios/paper.toml"
+    ))
+    .unwrap();
+    let with = |model: &str, fraction: &str| {
+        paper.replace(
+            "stiffness_model = \"time_varying\"",
+            &format!("stiffness_model = \"{model}\"\ntransition_fraction = {fraction}"),
+        ) + "\n[blank]\nface_width = [0.020, 0.020]\nbore_diameter = [0.016, 0.016]\n"
+    };
+    let s = Scenario::from_toml(&with("iso6336", "0.1")).unwrap();
+    assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s);
+    let pair = s.pair().unwrap();
+    let g = GearGeometry::table1();
+    let blank = GearBlank::new(0.020, 0.016).unwrap();
+    let iso = Iso6336Stiffness::new(&g, [blank; 2], [Material::steel(); 2]).unwrap();
+    let (kd, ks) = (iso.rectangular().k_double(), iso.rectangular().k_single());
+    let (tm, dz) = (g.mesh_angle(), g.double_contact_angle());
+    let (w, mid) = (0.1 * tm, 0.5 * (kd + ks));
+    let k = pair.stiffness();
+    for (theta, expected) in [
+        (0.0, mid),
+        (dz, mid),
+        (dz + w / 4.0, 0.5 * (mid + ks)),
+        (0.5 * dz, kd),
+        (0.5 * (dz + tm), ks),
+    ] {
+        let got = k.stiffness(Flank::Drive, theta);
+        assert!(
+            (got / expected - 1.0).abs() < 1e-12,
+            "at {theta} rad: {got} N/m, expected {expected} N/m"
+        );
+    }
+    assert!(k.jump_angles(Flank::Drive).is_empty() && k.jump_angles(Flank::Coast).is_empty());
+    let key_of = |text: String| match Scenario::from_toml(&text).and_then(|s| s.pair()) {
+        Err(geardyn::Error::Scenario { key, .. }) => key,
+        other => panic!("expected a scenario error, got {other:?}"),
+    };
+    let widest = dz.min(tm - dz) / tm;
+    for bad in [
+        with("potential_energy", "0.1"),
+        with("time_varying", "0.1"),
+        with("iso6336", "0.0"),
+        with("iso6336", "-0.1"),
+        with("iso6336", "nan"),
+        with("iso6336", &format!("{}", 1.01 * widest)),
+    ] {
+        assert_eq!(key_of(bad), "mesh.transition_fraction");
+    }
+    assert!(Scenario::from_toml(&with("iso6336", &format!("{}", 0.99 * widest))).is_ok());
+}
