@@ -1,7 +1,8 @@
 //! Mesh stiffness computed from the teeth (`docs/theory.md` section 10), for the paper's
 //! 19/48-tooth gears (Chen, Shao & Lim 2012, Table 1; steel, 20 mm wide, bores 16 and 40
 //! mm) and a 25/40-tooth, module 3 mm, 25 degree pair (30 mm wide): the potential-energy
-//! (PE) and ISO 6336-1 stiffness of both flanks over two mesh cycles beside the paper's
+//! (PE) and ISO 6336-1 stiffness (rectangular, and with ramps a tenth of the mesh cycle
+//! wide in place of its jumps) of both flanks over two mesh cycles beside the paper's
 //! rectangular model; then the paper's idling case run with the PE table (face width
 //! scaled so that its cycle mean is Table 1's `K_mean`) next to the rectangle: DTE and
 //! spectrum.
@@ -106,6 +107,9 @@ fn stiffness_plots(
     let g = &case.geometry;
     let pe = PotentialEnergyStiffness::new(g, case.blanks, [Material::steel(); 2])?;
     let iso = Iso6336Stiffness::new(g, case.blanks, [Material::steel(); 2])?;
+    // The ISO levels with ramps a tenth of the mesh cycle wide in place of the jumps
+    // (`transition_fraction = 0.1` in a scenario file).
+    let ramped = iso.trapezoidal(0.1 * g.mesh_angle())?;
     let (double, single, mean) = pe.means();
     println!(
         "{}: z = {}/{}, module {} mm, alpha {:.1} deg, contact ratio {:.6}",
@@ -148,8 +152,9 @@ fn stiffness_plots(
     let angles: Vec<f64> = (0..=n)
         .map(|i| 2.0 * tm * f64::from(i) / f64::from(n))
         .collect();
-    let mut csv =
-        String::from("theta_p_rad,pe_drive,pe_coast,iso_drive,iso_coast,rect_drive,rect_coast\n");
+    let mut csv = String::from(
+        "theta_p_rad,pe_drive,pe_coast,iso_drive,iso_coast,iso_ramped_drive,iso_ramped_coast,rect_drive,rect_coast\n",
+    );
     for &t in &angles {
         let rect = |f| {
             case.rectangle
@@ -158,11 +163,13 @@ fn stiffness_plots(
         };
         writeln!(
             csv,
-            "{t},{},{},{},{},{},{}",
+            "{t},{},{},{},{},{},{},{},{}",
             pe.stiffness(Flank::Drive, t),
             pe.stiffness(Flank::Coast, t),
             iso.stiffness(Flank::Drive, t),
             iso.stiffness(Flank::Coast, t),
+            ramped.stiffness(Flank::Drive, t),
+            ramped.stiffness(Flank::Coast, t),
             rect(Flank::Drive),
             rect(Flank::Coast)
         )?;
@@ -181,6 +188,11 @@ fn stiffness_plots(
         let mut curves = vec![
             ("potential energy".to_string(), 0, curve(&pe)),
             ("ISO 6336-1 (rectangular)".to_string(), 1, curve(&iso)),
+            (
+                "ISO 6336-1 (ramps of 0.1 cycle)".to_string(),
+                3,
+                curve(&ramped),
+            ),
         ];
         if let Some(r) = &case.rectangle {
             curves.push(("paper Table 1".to_string(), 2, curve(r)));
