@@ -1,10 +1,12 @@
 //! Scenario files for gear trains: `[[body]]`, `[[mesh]]` and `[[shaft]]` arrays, each mesh
-//! with the pair's `gears`, `mesh` (here `contact`) and `friction` sections.
+//! with the pair's `gears`, `mesh` (here `contact`) and `friction` sections (and, for a
+//! stiffness from the teeth, its `material`, `blank` and `modification`).
 
 use serde::{Deserialize, Serialize};
 
 use super::parse::{schema_error, syntax_error};
 use super::sections::{Drive, Friction, Gears, Mesh as MeshSection, Run};
+use super::teeth::{BlankSection, MaterialSection, ModificationSection};
 use super::{Scenario, keys::in_scenario};
 use crate::error::{Error, Result};
 use crate::pair::{PrescribedMotion, Simulation};
@@ -62,6 +64,16 @@ pub struct MeshEntry {
     pub contact: MeshSection,
     /// The pair's `[friction]` section.
     pub friction: Friction,
+    /// The pair's `[material]` section, for a stiffness from the teeth (optional; default
+    /// steel).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<MaterialSection>,
+    /// The pair's `[blank]` section, for a stiffness from the teeth (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blank: Option<BlankSection>,
+    /// The pair's `[modification]` section: tip relief for the PE stiffness (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modification: Option<ModificationSection>,
 }
 
 /// One `[[shaft]]`: bodies in order and the segments between them.
@@ -101,6 +113,8 @@ pub struct ShaftSection {
 /// [mesh.gears]      # the pair's [gears]
 /// [mesh.contact]    # the pair's [mesh]
 /// [mesh.friction]   # the pair's [friction]
+/// # [mesh.material], [mesh.blank], [mesh.modification]: the pair's, optional, for
+/// # stiffness_model = "potential_energy" or "iso6336"
 ///
 /// [drive]           # the pair's [drive]
 /// [run]             # the pair's [run]
@@ -178,6 +192,9 @@ impl TrainScenario {
             template.gears = m.gears.clone();
             template.mesh = m.contact.clone();
             template.friction = m.friction.clone();
+            template.material = m.material.clone();
+            template.blank = m.blank.clone();
+            template.modification = m.modification.clone();
             let pair = template.pair().map_err(at(format!("mesh[{i}]")))?;
             let mut mesh = train::Mesh::from_pair(m.pinion.as_str(), m.gear.as_str(), &pair);
             if let Some(name) = &m.name {

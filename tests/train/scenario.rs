@@ -73,3 +73,51 @@ fn bad_train_files_name_the_key() {
         matches!(TrainScenario::from_toml(&bad), Err(Error::Scenario { key, .. }) if key == "shaft[0].stiffness")
     );
 }
+
+/// A train mesh takes the pair's `[material]`, `[blank]` and `[modification]` sections: the
+/// second stage of the two-stage file with the PE stiffness of its 23/61 teeth, the first
+/// stage left rectangular; without a blank, the error names the mesh's `blank`.
+#[test]
+fn a_train_mesh_takes_its_stiffness_from_its_teeth() {
+    use geardyn::{Flank, GearBlank, GearGeometry, Material, MeshStiffness};
+    use geardyn::{PotentialEnergyStiffness, RectangularStiffness};
+    let second = TWO_STAGE
+        .rfind("stiffness_model = \"time_varying\"")
+        .unwrap();
+    let mut text = TWO_STAGE.to_string();
+    text.replace_range(
+        second..second + "stiffness_model = \"time_varying\"".len(),
+        "stiffness_model = \"potential_energy\"",
+    );
+    let without_blank = text.clone();
+    let text = text.replace(
+        "\n[drive]\n",
+        "[mesh.blank]\nface_width = [0.025, 0.025]\nbore_diameter = [0.020, 0.050]\n\n[drive]\n",
+    );
+    let s = TrainScenario::from_toml(&text).unwrap();
+    assert_eq!(TrainScenario::from_toml(&s.to_toml()).unwrap(), s);
+    let train = s.train().unwrap();
+    let g2 = GearGeometry::new(3e-3, 23, 61, 20f64.to_radians(), 1.0).unwrap();
+    let blanks = [
+        GearBlank::new(0.025, 0.020).unwrap(),
+        GearBlank::new(0.025, 0.050).unwrap(),
+    ];
+    let pe = PotentialEnergyStiffness::new(&g2, blanks, [Material::steel(); 2]).unwrap();
+    let rect = RectangularStiffness::new(&GearGeometry::table1(), 10.3e8, 6.2e8).unwrap();
+    for theta in [0.0, 0.05, 0.1, 0.2] {
+        for flank in Flank::BOTH {
+            let got = train.mesh_pair(1).stiffness().stiffness(flank, theta);
+            assert!((got / pe.stiffness(flank, theta) - 1.0).abs() < 1e-12);
+            let first = train.mesh_pair(0).stiffness().stiffness(flank, theta);
+            assert_eq!(first, rect.stiffness(flank, theta));
+        }
+    }
+    let r = train
+        .simulate(&s.simulation().unwrap().t_end(0.01))
+        .unwrap();
+    assert!(r.mesh(1).force_drive().last().unwrap() > &0.0);
+    match TrainScenario::from_toml(&without_blank).and_then(|s| s.train()) {
+        Err(Error::Scenario { key, .. }) => assert_eq!(key, "mesh[1].blank"),
+        other => panic!("expected a scenario error, got {other:?}"),
+    }
+}
