@@ -256,6 +256,58 @@ impl GearPairBuilder {
     /// zone boundaries do not start at 0 or are not strictly increasing.
     pub fn build(mut self) -> Result<GearPair> {
         self.apply_blanks()?;
+        self.check_fields()?;
+        self.check_derived(
+            self.geometry.pinion_base_radius(),
+            self.geometry.gear_base_radius(),
+        )?;
+        let geometry = self.geometry;
+        let stiffness = match self.stiffness {
+            Some(model) => model,
+            None => RectangularStiffness::new(&geometry, 10.3e8, 6.2e8)?.into(),
+        };
+        check_stiffness(&stiffness, &geometry)?;
+        let jumps = stop_angles(&stiffness, &self.friction, &geometry);
+        check_backlash(self.contact.half_backlash(), &geometry)?;
+        let boundaries = checked_boundaries(&self.contact)?;
+        let event_map = event_map(boundaries.len(), &jumps, &self.drive);
+        let gradient = [
+            geometry.gap_gradient(Flank::Drive),
+            geometry.gap_gradient(Flank::Coast),
+        ];
+        let rpb = geometry.pinion_base_radius();
+        let rgb = geometry.gear_base_radius();
+        let period = geometry.mesh_angle();
+        Ok(GearPair {
+            geometry,
+            gradient,
+            period,
+            stiffness,
+            contact: self.contact,
+            has_friction: self.friction.coefficient() > 0.0,
+            friction: self.friction,
+            sharing: self.sharing,
+            inertia: self.inertia,
+            mass: self.mass,
+            bearing_stiffness: self.bearing_stiffness,
+            bearing_damping: self.bearing_damping,
+            shaft_damping: self.shaft_damping,
+            drag_torque: self.drag_torque,
+            drive: self.drive,
+            rpb,
+            rgb,
+            boundaries,
+            event_map,
+            jumps,
+            inv_inertia: [1.0 / self.inertia[0], 1.0 / self.inertia[1]],
+            inv_mass: [1.0 / self.mass[0], 1.0 / self.mass[1]],
+            inv_rgb: 1.0 / rgb,
+            transmission_error: self.transmission_error,
+        })
+    }
+
+    /// Each inertia, mass, bearing coefficient, shaft damping and drag torque on its own.
+    fn check_fields(&self) -> Result<()> {
         let positive = |name: &'static str, v: f64| -> Result<()> {
             if v > 0.0 && v.is_finite() {
                 Ok(())
@@ -286,145 +338,7 @@ impl GearPairBuilder {
                 "must be finite and non-negative (a negative drag would drive the gear)",
             ));
         }
-        self.check_derived(
-            self.geometry.pinion_base_radius(),
-            self.geometry.gear_base_radius(),
-        )?;
-        let geometry = self.geometry;
-        let stiffness = match self.stiffness {
-            Some(model) => model,
-            None => RectangularStiffness::new(&geometry, 10.3e8, 6.2e8)?.into(),
-        };
-        if let Some(built_for) = stiffness.geometry()
-            && *built_for != geometry
-        {
-            return Err(Error::invalid(
-                "stiffness",
-                format!(
-                    "a model built for {}/{} teeth, module {} m, pressure angle {} rad",
-                    built_for.pinion_teeth(),
-                    built_for.gear_teeth(),
-                    built_for.module(),
-                    built_for.pressure_angle()
-                ),
-                "the stiffness model was built for another geometry than the pair's: build \
-                 it from the geometry passed to `geometry`",
-            ));
-        }
-        let gradient = [
-            geometry.gap_gradient(Flank::Drive),
-            geometry.gap_gradient(Flank::Coast),
-        ];
-        let rpb = geometry.pinion_base_radius();
-        let rgb = geometry.gear_base_radius();
-        let period = geometry.mesh_angle();
-        let stiffness_jumps = Flank::BOTH.map(|f| stiffness.jump_angles(f));
-        if stiffness_jumps.iter().any(|j| !j.is_empty()) {
-            match stiffness.period() {
-                Some(p) if (p - period).abs() <= 1e-9 * period => {}
-                other => {
-                    return Err(Error::invalid(
-                        "stiffness",
-                        other,
-                        format!(
-                            "a model with jump angles must have the pair's mesh angle \
-                             {period} rad as its period"
-                        ),
-                    ));
-                }
-            }
-        }
-        if let Some(&bad) = stiffness_jumps
-            .iter()
-            .flatten()
-            .find(|&&a| !(a >= 0.0 && a < period))
-        {
-            return Err(Error::invalid(
-                "stiffness",
-                bad,
-                format!("jump angles must lie in [0, {period}) rad"),
-            ));
-        }
-        // Friction changes form where a tooth pair enters or leaves the contact path and,
-        // with the paper's positional sign, where a pair passes the pitch point: known
-        // pinion angles, so the pair stops there too.
-        let jumps = Flank::BOTH.map(|f| {
-            let mut j = stiffness.jump_angles(f);
-            j.extend(self.friction.jump_angles(&geometry, f));
-            j.sort_by(f64::total_cmp);
-            j.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * period);
-            j
-        });
-        let has_friction = self.friction.coefficient() > 0.0;
-        let eta = self.contact.half_backlash();
-        if !(2.0 * eta <= geometry.module()) {
-            // Blame the one further (by ratio) from the paper's: 40 um and 2 mm.
-            let module_off = (geometry.module() / 2e-3).ln().abs() > (eta / 20e-6).ln().abs();
-            let (name, value) = if module_off {
-                ("module", geometry.module())
-            } else {
-                ("half_backlash", eta)
-            };
-            return Err(Error::invalid(
-                name,
-                value,
-                format!(
-                    "the full backlash {} m exceeds the module {} m: the teeth would not mesh",
-                    Value::from(2.0 * eta),
-                    Value::from(geometry.module())
-                ),
-            ));
-        }
-        let boundaries = self.contact.zone_boundaries().to_vec();
-        let ordered = boundaries.windows(2).all(|w| w[0] < w[1]);
-        if boundaries.first() != Some(&0.0) || !ordered || boundaries.iter().any(|b| !b.is_finite())
-        {
-            return Err(Error::invalid(
-                "contact",
-                boundaries.first().copied(),
-                "the contact law's zone boundaries must start at 0 (contact onset), be \
-                 finite and strictly increasing",
-            ));
-        }
-        let mut event_map = Vec::new();
-        for flank in Flank::BOTH {
-            event_map.extend(
-                (0..boundaries.len()).map(|boundary| PairEvent::Contact { flank, boundary }),
-            );
-        }
-        if let PinionDrive::Torque(_) = self.drive {
-            for flank in Flank::BOTH {
-                event_map.extend(
-                    (0..jumps[flank.index()].len()).map(|index| PairEvent::Jump { flank, index }),
-                );
-            }
-        }
-        Ok(GearPair {
-            geometry,
-            stiffness,
-            contact: self.contact,
-            friction: self.friction,
-            sharing: self.sharing,
-            inertia: self.inertia,
-            mass: self.mass,
-            bearing_stiffness: self.bearing_stiffness,
-            bearing_damping: self.bearing_damping,
-            shaft_damping: self.shaft_damping,
-            drag_torque: self.drag_torque,
-            drive: self.drive,
-            rpb,
-            rgb,
-            gradient,
-            boundaries,
-            event_map,
-            jumps,
-            period,
-            inv_inertia: [1.0 / self.inertia[0], 1.0 / self.inertia[1]],
-            inv_mass: [1.0 / self.mass[0], 1.0 / self.mass[1]],
-            inv_rgb: 1.0 / rgb,
-            has_friction,
-            transmission_error: self.transmission_error,
-        })
+        Ok(())
     }
 
     /// Inertias, masses and (unless set) the PE stiffness from the blanks, if given.
@@ -567,6 +481,130 @@ fn finite(name: &'static str, value: f64, derived: f64, what: &str) -> Result<()
             format!("{what} = {}: expected a finite value", Value::from(derived)),
         ))
     }
+}
+
+/// A stiffness model fits the pair: built for its geometry (if built for one), with the
+/// pair's mesh angle as period if it has jump angles, and those in `[0, theta_m)`.
+fn check_stiffness(stiffness: &StiffnessModel, geometry: &GearGeometry) -> Result<()> {
+    if let Some(built_for) = stiffness.geometry()
+        && built_for != geometry
+    {
+        return Err(Error::invalid(
+            "stiffness",
+            format!(
+                "a model built for {}/{} teeth, module {} m, pressure angle {} rad",
+                built_for.pinion_teeth(),
+                built_for.gear_teeth(),
+                built_for.module(),
+                built_for.pressure_angle()
+            ),
+            "the stiffness model was built for another geometry than the pair's: build \
+             it from the geometry passed to `geometry`",
+        ));
+    }
+    let period = geometry.mesh_angle();
+    let stiffness_jumps = Flank::BOTH.map(|f| stiffness.jump_angles(f));
+    if stiffness_jumps.iter().any(|j| !j.is_empty()) {
+        match stiffness.period() {
+            Some(p) if (p - period).abs() <= 1e-9 * period => {}
+            other => {
+                return Err(Error::invalid(
+                    "stiffness",
+                    other,
+                    format!(
+                        "a model with jump angles must have the pair's mesh angle \
+                         {period} rad as its period"
+                    ),
+                ));
+            }
+        }
+    }
+    if let Some(&bad) = stiffness_jumps
+        .iter()
+        .flatten()
+        .find(|&&a| !(a >= 0.0 && a < period))
+    {
+        return Err(Error::invalid(
+            "stiffness",
+            bad,
+            format!("jump angles must lie in [0, {period}) rad"),
+        ));
+    }
+    Ok(())
+}
+
+/// Each flank's pinion angles where the pair stops in a mesh cycle: the stiffness jumps
+/// and the friction's. Friction changes form where a tooth pair enters or leaves the
+/// contact path and, with the paper's positional sign, where a pair passes the pitch point:
+/// known pinion angles, so the pair stops there too.
+fn stop_angles(
+    stiffness: &StiffnessModel,
+    friction: &CoulombFriction,
+    geometry: &GearGeometry,
+) -> [Vec<f64>; 2] {
+    let period = geometry.mesh_angle();
+    Flank::BOTH.map(|f| {
+        let mut j = stiffness.jump_angles(f);
+        j.extend(friction.jump_angles(geometry, f));
+        j.sort_by(f64::total_cmp);
+        j.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * period);
+        j
+    })
+}
+
+/// The full backlash `2 eta` is at most the module; otherwise the value further (by ratio)
+/// from the paper's (40 um and 2 mm) is blamed.
+fn check_backlash(eta: f64, geometry: &GearGeometry) -> Result<()> {
+    if 2.0 * eta <= geometry.module() {
+        return Ok(());
+    }
+    let module_off = (geometry.module() / 2e-3).ln().abs() > (eta / 20e-6).ln().abs();
+    let (name, value) = if module_off {
+        ("module", geometry.module())
+    } else {
+        ("half_backlash", eta)
+    };
+    Err(Error::invalid(
+        name,
+        value,
+        format!(
+            "the full backlash {} m exceeds the module {} m: the teeth would not mesh",
+            Value::from(2.0 * eta),
+            Value::from(geometry.module())
+        ),
+    ))
+}
+
+/// The contact law's zone boundaries, checked: from 0, finite, strictly increasing.
+fn checked_boundaries(contact: &ContactModel) -> Result<Vec<f64>> {
+    let boundaries = contact.zone_boundaries().to_vec();
+    let ordered = boundaries.windows(2).all(|w| w[0] < w[1]);
+    if boundaries.first() != Some(&0.0) || !ordered || boundaries.iter().any(|b| !b.is_finite()) {
+        return Err(Error::invalid(
+            "contact",
+            boundaries.first().copied(),
+            "the contact law's zone boundaries must start at 0 (contact onset), be \
+             finite and strictly increasing",
+        ));
+    }
+    Ok(boundaries)
+}
+
+/// The pair's events in order: each flank's zone boundaries, then (torque drive) each
+/// flank's stop angles.
+fn event_map(boundaries: usize, jumps: &[Vec<f64>; 2], drive: &PinionDrive) -> Vec<PairEvent> {
+    let mut map = Vec::new();
+    for flank in Flank::BOTH {
+        map.extend((0..boundaries).map(|boundary| PairEvent::Contact { flank, boundary }));
+    }
+    if let PinionDrive::Torque(_) = drive {
+        for flank in Flank::BOTH {
+            map.extend(
+                (0..jumps[flank.index()].len()).map(|index| PairEvent::Jump { flank, index }),
+            );
+        }
+    }
+    map
 }
 
 /// `Ok` if `derived` (computed from the parameter `name` = `value`) is a normal number.
