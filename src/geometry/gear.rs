@@ -96,51 +96,13 @@ impl GearGeometry {
         pressure_angle: f64,
         addendum_coefficient: f64,
     ) -> Result<Self> {
-        if !(module > 0.0 && module.is_finite()) {
-            return Err(Error::invalid(
-                "module",
-                module,
-                "expected a positive, finite module [m]",
-            ));
-        }
-        if !(MODULE_RANGE.0..=MODULE_RANGE.1).contains(&module) {
-            return Err(Error::invalid(
-                "module",
-                module,
-                format!(
-                    "expected {:e} to {} m: beyond any gear (watch gears have 0.05 mm)",
-                    MODULE_RANGE.0, MODULE_RANGE.1
-                ),
-            ));
-        }
-        if !(MIN_TEETH..=MAX_TEETH).contains(&pinion_teeth) {
-            return Err(Error::invalid(
-                "pinion_teeth",
-                f64::from(pinion_teeth),
-                format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
-            ));
-        }
-        if !(MIN_TEETH..=MAX_TEETH).contains(&gear_teeth) {
-            return Err(Error::invalid(
-                "gear_teeth",
-                f64::from(gear_teeth),
-                format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
-            ));
-        }
-        if !(pressure_angle > 0.0 && pressure_angle < PI / 4.0) {
-            return Err(Error::invalid(
-                "pressure_angle",
-                pressure_angle,
-                "expected an angle in (0, 45) degrees, given in radians",
-            ));
-        }
-        if !(addendum_coefficient > 0.0 && addendum_coefficient.is_finite()) {
-            return Err(Error::invalid(
-                "addendum_coefficient",
-                addendum_coefficient,
-                "expected a positive, finite addendum coefficient",
-            ));
-        }
+        check_parameters(
+            module,
+            pinion_teeth,
+            gear_teeth,
+            pressure_angle,
+            addendum_coefficient,
+        )?;
         let (zp, zg) = (f64::from(pinion_teeth), f64::from(gear_teeth));
         let (sin_a, cos_a) = pressure_angle.sin_cos();
         let rpp = module * zp / 2.0;
@@ -153,40 +115,8 @@ impl GearGeometry {
         let lt = (rpp + rgp) * sin_a;
         let sa = lt - (rga * rga - rgb * rgb).sqrt();
         let sd = (rpa * rpa - rpb * rpb).sqrt();
-        if !(sa > 0.0) {
-            return Err(Error::InvalidGeometry {
-                reason: format!(
-                    "the gear tip circle (radius {} m) reaches past the pinion's tangency \
-                     point: start of contact s_a = {} m, expected > 0 (interference)",
-                    Value::from(rga),
-                    Value::from(sa)
-                ),
-            });
-        }
-        if !(sd < lt) {
-            return Err(Error::InvalidGeometry {
-                reason: format!(
-                    "the pinion tip circle (radius {} m) reaches past the gear's tangency \
-                     point: end of contact s_d = {} m, expected < L_T = {} m (interference)",
-                    Value::from(rpa),
-                    Value::from(sd),
-                    Value::from(lt)
-                ),
-            });
-        }
         let sigma = (sd - sa) / base_pitch;
-        if !(sigma > 1.0 && sigma < 2.0) {
-            return Err(Error::InvalidGeometry {
-                reason: format!(
-                    "contact ratio {} (from s_a = {} m to s_d = {} m over a base pitch \
-                     of {} m): expected a value in (1, 2)",
-                    Value::from(sigma),
-                    Value::from(sa),
-                    Value::from(sd),
-                    Value::from(base_pitch)
-                ),
-            });
-        }
+        check_contact_path([rpa, rga], [sa, sd], lt, base_pitch, sigma)?;
         let mesh_angle = 2.0 * PI / zp;
         let theta_0 = sa / rpb;
         let (sin_2a, cos_2a) = (2.0 * pressure_angle).sin_cos();
@@ -509,6 +439,108 @@ impl GearGeometry {
             0.0,
         ]
     }
+}
+
+/// The constructor's parameters each on its own (see [`GearGeometry::new`]).
+fn check_parameters(
+    module: f64,
+    pinion_teeth: u32,
+    gear_teeth: u32,
+    pressure_angle: f64,
+    addendum_coefficient: f64,
+) -> Result<()> {
+    if !(module > 0.0 && module.is_finite()) {
+        return Err(Error::invalid(
+            "module",
+            module,
+            "expected a positive, finite module [m]",
+        ));
+    }
+    if !(MODULE_RANGE.0..=MODULE_RANGE.1).contains(&module) {
+        return Err(Error::invalid(
+            "module",
+            module,
+            format!(
+                "expected {:e} to {} m: beyond any gear (watch gears have 0.05 mm)",
+                MODULE_RANGE.0, MODULE_RANGE.1
+            ),
+        ));
+    }
+    if !(MIN_TEETH..=MAX_TEETH).contains(&pinion_teeth) {
+        return Err(Error::invalid(
+            "pinion_teeth",
+            f64::from(pinion_teeth),
+            format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
+        ));
+    }
+    if !(MIN_TEETH..=MAX_TEETH).contains(&gear_teeth) {
+        return Err(Error::invalid(
+            "gear_teeth",
+            f64::from(gear_teeth),
+            format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
+        ));
+    }
+    if !(pressure_angle > 0.0 && pressure_angle < PI / 4.0) {
+        return Err(Error::invalid(
+            "pressure_angle",
+            pressure_angle,
+            "expected an angle in (0, 45) degrees, given in radians",
+        ));
+    }
+    if !(addendum_coefficient > 0.0 && addendum_coefficient.is_finite()) {
+        return Err(Error::invalid(
+            "addendum_coefficient",
+            addendum_coefficient,
+            "expected a positive, finite addendum coefficient",
+        ));
+    }
+    Ok(())
+}
+
+/// The path of contact of tip radii `[r_pa, r_ga]` \[m\]: it starts (`s_a`) and ends (`s_d`)
+/// inside the line of action of length `lt` \[m\], and its contact ratio `sigma` over the
+/// base pitch \[m\] is in `(1, 2)`.
+fn check_contact_path(
+    [rpa, rga]: [f64; 2],
+    [sa, sd]: [f64; 2],
+    lt: f64,
+    base_pitch: f64,
+    sigma: f64,
+) -> Result<()> {
+    if !(sa > 0.0) {
+        return Err(Error::InvalidGeometry {
+            reason: format!(
+                "the gear tip circle (radius {} m) reaches past the pinion's tangency \
+                 point: start of contact s_a = {} m, expected > 0 (interference)",
+                Value::from(rga),
+                Value::from(sa)
+            ),
+        });
+    }
+    if !(sd < lt) {
+        return Err(Error::InvalidGeometry {
+            reason: format!(
+                "the pinion tip circle (radius {} m) reaches past the gear's tangency \
+                 point: end of contact s_d = {} m, expected < L_T = {} m (interference)",
+                Value::from(rpa),
+                Value::from(sd),
+                Value::from(lt)
+            ),
+        });
+    }
+    if !(sigma > 1.0 && sigma < 2.0) {
+        return Err(Error::InvalidGeometry {
+            reason: format!(
+                "contact ratio {} (from s_a = {} m to s_d = {} m over a base pitch \
+                 of {} m): expected a value in (1, 2)",
+                Value::from(sigma),
+                Value::from(sa),
+                Value::from(sd),
+                Value::from(base_pitch)
+            ),
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
