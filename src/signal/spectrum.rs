@@ -167,41 +167,8 @@ impl SpectrumAnalyzer {
     /// - `signal` (with the sample as the value) if a sample is NaN or infinite, or if the
     ///   samples are so large that the transform overflows.
     pub fn analyze(&mut self, signal: &[f64], sample_rate: f64) -> Result<Spectrum> {
-        if !(sample_rate > 0.0 && sample_rate.is_finite()) {
-            return Err(Error::invalid(
-                "sample_rate",
-                sample_rate,
-                "expected a positive, finite sample rate [Hz]",
-            ));
-        }
+        let resolution = checked_resolution(signal, sample_rate)?;
         let len = signal.len();
-        if len < 2 {
-            return Err(Error::invalid(
-                "signal",
-                len,
-                "a spectrum needs at least 2 samples",
-            ));
-        }
-        // The bin frequencies are `k * resolution`, at most `sample_rate / 2`: finite for a
-        // finite rate, but only meaningful for a normal resolution.
-        let resolution = sample_rate / len as f64;
-        if !(resolution >= f64::MIN_POSITIVE) {
-            return Err(Error::invalid(
-                "sample_rate",
-                sample_rate,
-                format!(
-                    "the resolution sample_rate / {len} = {resolution:e} Hz is below the \
-                     smallest normal f64"
-                ),
-            ));
-        }
-        if let Some((i, &x)) = signal.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(Error::invalid(
-                "signal",
-                x,
-                format!("sample {i} is not finite"),
-            ));
-        }
         self.prepare(len);
         let mean = if self.detrend {
             signal.iter().sum::<f64>() / len as f64
@@ -259,6 +226,47 @@ impl SpectrumAnalyzer {
             noise_bandwidth: len as f64 * self.window_sum_sq / (self.window_sum * self.window_sum),
         })
     }
+}
+
+/// The resolution `sample_rate / N` of a spectrum of `signal`, after checking the rate, the
+/// length and the samples (the errors of [`SpectrumAnalyzer::analyze`]).
+fn checked_resolution(signal: &[f64], sample_rate: f64) -> Result<f64> {
+    if !(sample_rate > 0.0 && sample_rate.is_finite()) {
+        return Err(Error::invalid(
+            "sample_rate",
+            sample_rate,
+            "expected a positive, finite sample rate [Hz]",
+        ));
+    }
+    let len = signal.len();
+    if len < 2 {
+        return Err(Error::invalid(
+            "signal",
+            len,
+            "a spectrum needs at least 2 samples",
+        ));
+    }
+    // The bin frequencies are `k * resolution`, at most `sample_rate / 2`: finite for a
+    // finite rate, but only meaningful for a normal resolution.
+    let resolution = sample_rate / len as f64;
+    if !(resolution >= f64::MIN_POSITIVE) {
+        return Err(Error::invalid(
+            "sample_rate",
+            sample_rate,
+            format!(
+                "the resolution sample_rate / {len} = {resolution:e} Hz is below the \
+                 smallest normal f64"
+            ),
+        ));
+    }
+    if let Some((i, &x)) = signal.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(Error::invalid(
+            "signal",
+            x,
+            format!("sample {i} is not finite"),
+        ));
+    }
+    Ok(resolution)
 }
 
 /// One-shot form of [`SpectrumAnalyzer::analyze`]: the one-sided amplitude spectrum of
