@@ -50,7 +50,10 @@ class Scenario:
     (``mean_speed_rpm`` [rpm], ``accel_amplitude`` [rad/s^2], ``excitation_hz`` [Hz],
     ``theta_p0`` [rad]), ``gear_load`` (``shaft_damping`` [N m s/rad], ``drag_torque``
     [N m]) and ``run`` (``t_end`` [s], ``sample_hz`` [Hz], ``rtol``, ``atol``,
-    ``integrator``, ``rk4_step`` [s]).
+    ``integrator``, ``rk4_step`` [s]). For a mesh stiffness computed from the teeth
+    (``stiffness_model`` ``"potential_energy"`` or ``"iso6336"``) the optional sections
+    ``material``, ``blank`` and ``modification`` and the optional ``mesh`` key
+    ``transition_fraction`` (``"iso6336"`` only) are those of the TOML format too.
 
     A scenario is immutable and always valid: every constructor checks every key and
     raises :class:`ScenarioError` (a ``ValueError``) naming the key and the value at
