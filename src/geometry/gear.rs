@@ -57,7 +57,7 @@ pub struct GearGeometry {
 /// Smallest number of teeth accepted on either gear.
 const MIN_TEETH: u32 = 5;
 
-/// Largest number of teeth accepted on either gear. The mesh angle `2 pi / z_p` is the
+/// Largest number of teeth accepted on either gear (10 000, as the messages say). The mesh angle `2 pi / z_p` is the
 /// period of the stiffness and of the stop times an integrator must honour: with more
 /// teeth a simulation of milliseconds needs millions of stops (and the largest gears built
 /// have a few thousand teeth).
@@ -466,20 +466,26 @@ fn check_parameters(
             ),
         ));
     }
-    if !(MIN_TEETH..=MAX_TEETH).contains(&pinion_teeth) {
-        return Err(Error::invalid(
-            "pinion_teeth",
-            f64::from(pinion_teeth),
-            format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
-        ));
+    check_teeth("pinion_teeth", pinion_teeth)?;
+    check_teeth("gear_teeth", gear_teeth)?;
+    check_tooth_form(pressure_angle, addendum_coefficient)
+}
+
+/// A tooth count `teeth` of parameter `name` in 5 to 10 000.
+pub(crate) fn check_teeth(name: &'static str, teeth: u32) -> Result<()> {
+    if (MIN_TEETH..=MAX_TEETH).contains(&teeth) {
+        return Ok(());
     }
-    if !(MIN_TEETH..=MAX_TEETH).contains(&gear_teeth) {
-        return Err(Error::invalid(
-            "gear_teeth",
-            f64::from(gear_teeth),
-            format!("expected {MIN_TEETH} to {MAX_TEETH} teeth"),
-        ));
-    }
+    Err(Error::invalid(
+        name,
+        f64::from(teeth),
+        "expected 5 to 10 000 teeth",
+    ))
+}
+
+/// A pressure angle in (0, 45) degrees \[rad\] and a positive, finite addendum
+/// coefficient.
+pub(crate) fn check_tooth_form(pressure_angle: f64, addendum_coefficient: f64) -> Result<()> {
     if !(pressure_angle > 0.0 && pressure_angle < PI / 4.0) {
         return Err(Error::invalid(
             "pressure_angle",

@@ -25,3 +25,4 @@ mod gear;
 pub use blank::{GearBlank, Material};
 pub use flank::{ContactPairs, ContactZone, Flank};
 pub use gear::GearGeometry;
+pub(crate) use gear::{check_teeth, check_tooth_form};

@@ -7,6 +7,7 @@ use super::keys::in_scenario;
 use crate::analysis::relieved_mesh;
 use crate::error::{Error, Result, Value};
 use crate::geometry::{GearBlank, GearGeometry, Material};
+use crate::stiffness::widest_transition;
 use crate::stiffness::{
     Iso6336Stiffness, PotentialEnergyStiffness, ReliefShape, StaticTransmissionError,
     StiffnessModel, TabulatedStiffness, TipRelief,
@@ -159,8 +160,7 @@ fn trapezoid(
     fraction: f64,
 ) -> Result<TabulatedStiffness> {
     let tm = geometry.mesh_angle();
-    let dz = geometry.double_contact_angle();
-    let widest = dz.min(tm - dz) / tm;
+    let widest = widest_transition(geometry) / tm;
     if !(fraction > 0.0 && fraction < widest) {
         return Err(Error::Scenario {
             key: "mesh.transition_fraction".to_string(),

@@ -157,7 +157,7 @@ impl Iso6336Stiffness {
     pub fn trapezoidal(&self, transition: f64) -> Result<TabulatedStiffness> {
         let g = self.rectangular.geometry();
         let (tm, dz) = (g.mesh_angle(), g.double_contact_angle());
-        let widest = dz.min(tm - dz);
+        let widest = widest_transition(g);
         if !(transition > 0.0 && transition < widest) {
             return Err(Error::invalid(
                 "transition",
@@ -170,6 +170,13 @@ impl Iso6336Stiffness {
         let angles = vec![0.0, h, dz - h, dz + h, tm - h, tm];
         TabulatedStiffness::new(g, angles, vec![mid, kd, kd, ks, ks, mid])
     }
+}
+
+/// The bound on [`Iso6336Stiffness::trapezoidal`]'s ramp width for geometry `g`: the shorter
+/// of the double- and single-contact zones, `min(sigma - 1, 2 - sigma) theta_m` \[rad\].
+pub(crate) fn widest_transition(g: &GearGeometry) -> f64 {
+    let (tm, dz) = (g.mesh_angle(), g.double_contact_angle());
+    dz.min(tm - dz)
 }
 
 /// ISO 6336-1's flexibility series

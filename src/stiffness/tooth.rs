@@ -3,7 +3,7 @@
 //! fillet-foundation (gear body) compliance of Sainsot et al. (2004).
 
 use crate::error::{Error, Result};
-use crate::geometry::{GearBlank, Material};
+use crate::geometry::{GearBlank, Material, check_teeth, check_tooth_form};
 use crate::numerics::Quadrature;
 use std::f64::consts::FRAC_PI_2;
 
@@ -133,27 +133,8 @@ impl ToothProfile {
                 "expected a positive, finite module [m]",
             ));
         }
-        if !(5..=10_000).contains(&teeth) {
-            return Err(Error::invalid(
-                "teeth",
-                f64::from(teeth),
-                "expected 5 to 10 000 teeth",
-            ));
-        }
-        if !(pressure_angle > 0.0 && pressure_angle < std::f64::consts::FRAC_PI_4) {
-            return Err(Error::invalid(
-                "pressure_angle",
-                pressure_angle,
-                "expected an angle in (0, 45) degrees, given in radians",
-            ));
-        }
-        if !(addendum_coefficient > 0.0 && addendum_coefficient.is_finite()) {
-            return Err(Error::invalid(
-                "addendum_coefficient",
-                addendum_coefficient,
-                "expected a positive, finite addendum coefficient",
-            ));
-        }
+        check_teeth("teeth", teeth)?;
+        check_tooth_form(pressure_angle, addendum_coefficient)?;
         if blank.profile_shift() != 0.0 {
             return Err(Error::invalid(
                 "profile_shift",
