@@ -281,7 +281,7 @@ impl GearPair {
 
     /// Contact and friction of both flanks added into `force`; returns the normal forces
     /// and, if `want_stiffness`, every flank's stiffness (else only engaged flanks').
-    #[inline]
+    #[inline(never)]
     pub(crate) fn mesh_into(
         &self,
         theta_p: f64,
