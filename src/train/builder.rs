@@ -1,7 +1,7 @@
 //! `GearTrainBuilder`: the parts, the checks of the mesh graph and the assembly.
 
 use super::model::{Edge, GearTrain, LateralBody, MeshData, Rotor, TrainEvent};
-use super::rhs::Step;
+use super::rhs::{Kernel, SIZED_LATERAL, Step};
 use super::spec::{Body, Mesh, Shaft};
 use crate::error::{Error, Result};
 use crate::geometry::Flank;
@@ -141,20 +141,32 @@ impl GearTrainBuilder {
         let (lateral, body_lateral) = self.lateral_bodies();
         for m in &mut meshes {
             m.lateral = m.bodies.map(|b| body_lateral[b]);
+            m.dense_gradient = dense_gradient(m);
         }
         let rotors = self.rotor_list(&body_rotor, &sense, &ratio);
         for m in &mut meshes {
             m.angle_ratio = rotors[m.rotors[0]].ratio;
         }
+        // Slots: the drive rotor 0, the child of edge `i` slot `i + 1` (parents first).
+        let mut slot = vec![0; rotors.len()];
+        for (i, e) in edges.iter().enumerate() {
+            slot[e.child] = i + 1;
+        }
         let steps = edges
             .iter()
-            .map(|e| Step::new(e, &meshes, &rotors))
+            .map(|e| Step::new(e, slot[e.parent], &meshes, &rotors))
             .collect();
         let has_loops =
             meshes.iter().any(|m| m.tree.is_none()) || twists.iter().any(|t| t.tree.is_none());
         let event_map = event_map(&meshes, &drive);
         let positions =
             edges.len() + 2 * lateral.len() + usize::from(matches!(drive, PinionDrive::Torque(_)));
+        let kernel = Kernel::choose(
+            rotors.len(),
+            lateral.len(),
+            has_loops,
+            matches!(drive, PinionDrive::Torque(_)),
+        );
         Ok(GearTrain {
             bodies: self.bodies,
             body_rotor,
@@ -171,6 +183,7 @@ impl GearTrainBuilder {
             event_map,
             positions,
             has_loops,
+            kernel,
         })
     }
 
@@ -243,4 +256,19 @@ fn event_map(meshes: &[MeshData], drive: &PinionDrive) -> Vec<TrainEvent> {
         }
     }
     map
+}
+
+/// Mesh `m`'s gap gradients spread over the laterally free bodies' slots (zero beyond
+/// [`SIZED_LATERAL`] bodies, where the sized right-hand side is not used).
+fn dense_gradient(m: &MeshData) -> [[[f64; SIZED_LATERAL]; 2]; 2] {
+    let mut dense = [[[0.0; SIZED_LATERAL]; 2]; 2];
+    for (f, g) in m.gap_gradient.iter().enumerate() {
+        for role in 0..2 {
+            if let Some(l) = m.lateral[role].filter(|&l| l < SIZED_LATERAL) {
+                dense[f][0][l] = g[role];
+                dense[f][1][l] = g[2 + role];
+            }
+        }
+    }
+    dense
 }

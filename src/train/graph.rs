@@ -7,6 +7,7 @@ use std::collections::VecDeque;
 use super::builder::GearTrainBuilder;
 use super::model::{Edge, MeshData, TreeEdge, Twist};
 use super::phase::{MeshOnGear, relative_phase};
+use super::rhs::SIZED_LATERAL;
 use super::spec::{MeshPhase, Segment};
 use crate::error::{Error, Result};
 use crate::pair::GearPair;
@@ -375,6 +376,7 @@ impl GearTrainBuilder {
                 phase_angle: 0.0,
                 angle_ratio: 0.0,
                 tree: None,
+                dense_gradient: [[[0.0; SIZED_LATERAL]; 2]; 2],
                 pair,
             });
         }

@@ -4,7 +4,7 @@
 use std::cell::RefCell;
 use std::fmt;
 
-use super::rhs::Step;
+use super::rhs::{Kernel, SIZED_LATERAL, Step};
 use super::spec::Body;
 use crate::contact::ContactLaw;
 use crate::geometry::Flank;
@@ -57,6 +57,10 @@ pub(crate) struct MeshData {
     pub(crate) angle_ratio: f64,
     /// Position index of the mesh's relative coordinate `z` if it is a tree edge.
     pub(crate) tree: Option<usize>,
+    /// Each flank's gap gradient in the global `X` (`[f][0]`) and `Y` (`[f][1]`) of every
+    /// laterally free body of a train with at most [`SIZED_LATERAL`] of them, zero for the
+    /// bodies the mesh does not touch (the sized right-hand side reads it).
+    pub(crate) dense_gradient: [[[f64; SIZED_LATERAL]; 2]; 2],
 }
 
 /// A torsional shaft segment between two rotors.
@@ -150,6 +154,8 @@ pub struct GearTrain {
     /// Whether a mesh or a shaft segment closes a loop (then the rotors' deviations from
     /// the rigid kinematics are computed as well).
     pub(crate) has_loops: bool,
+    /// The right-hand side chosen for the train's size and shape.
+    pub(crate) kernel: Kernel,
 }
 
 impl fmt::Debug for GearTrain {

@@ -1,17 +1,61 @@
 //! The train's right-hand side, written for speed: every constant resolved when the train
-//! is built ([`Step`]), the rotors' speeds computed once per evaluation, the lateral
-//! forces accumulated in place in the derivative, and the rotor buffers on the stack for
-//! trains of up to [`STACK_ROTORS`] rotors (the thread's scratch space above that).
+//! is built ([`Step`]), the rotors' speeds computed once per evaluation, and one of three
+//! kernels chosen for the train's size ([`Kernel`]):
+//!
+//! - trees of two or three rotors and at most [`SIZED_LATERAL`] laterally free bodies:
+//!   [`rhs_sized`](GearTrain::rhs_sized), compiled for each size and drive kind, with the
+//!   rotors and bodies in registers;
+//! - other trees of up to [`STACK_ROTORS`] rotors: the lateral forces accumulated in place
+//!   in the derivative and the rotor buffers on the stack;
+//! - trains with loops or more rotors: the same, with the rotors' deviations from the
+//!   rigid kinematics, and the thread's scratch space above [`STACK_ROTORS`] rotors.
 //!
 //! The arithmetic is the pair's, operation for operation, so that a two-gear train's
 //! right-hand side equals [`GearPair`](crate::GearPair)'s bit for bit
-//! (`tests/train/reduction.rs`).
+//! (`tests/train/reduction.rs`, `tests/train/random.rs`); the kernels agree with each
+//! other to rounding (the tests at the end of this file).
 
 use super::model::{Edge, GearTrain, MeshData, Rotor, TreeEdge};
 use crate::pair::PinionDrive;
 
 /// Trains with at most this many rotors keep the right-hand side's buffers on the stack.
 pub(crate) const STACK_ROTORS: usize = 8;
+
+/// Trees of at most this many laterally free bodies (and two or three rotors) have a
+/// right-hand side compiled for their size.
+pub(crate) const SIZED_LATERAL: usize = 3;
+
+/// The right-hand side a train uses, chosen for its size and shape when it is built.
+#[derive(Clone, Copy)]
+pub(crate) struct Kernel(fn(&GearTrain, f64, &[f64], &mut [f64]));
+
+impl Kernel {
+    /// The right-hand side of a train of `rotors` rotors and `lateral` laterally free
+    /// bodies, with loops or without.
+    pub(crate) fn choose(rotors: usize, lateral: usize, loops: bool, torque: bool) -> Self {
+        macro_rules! sized {
+            ($r:literal, $l:literal) => {
+                if torque {
+                    GearTrain::rhs_sized::<$r, $l, true>
+                } else {
+                    GearTrain::rhs_sized::<$r, $l, false>
+                }
+            };
+        }
+        Self(match (rotors, lateral, loops) {
+            (2, 0, false) => sized!(2, 0),
+            (2, 1, false) => sized!(2, 1),
+            (2, 2, false) => sized!(2, 2),
+            (2, 3, false) => sized!(2, 3),
+            (3, 0, false) => sized!(3, 0),
+            (3, 1, false) => sized!(3, 1),
+            (3, 2, false) => sized!(3, 2),
+            (3, 3, false) => sized!(3, 3),
+            (r, _, false) if r <= STACK_ROTORS => GearTrain::rhs_tree,
+            _ => GearTrain::rhs_general,
+        })
+    }
+}
 
 /// A tree edge reduced to the constants the right-hand side needs.
 ///
@@ -31,11 +75,23 @@ pub(crate) struct Step {
     pub(crate) drag: f64,
     pub(crate) viscous: f64,
     pub(crate) inv_inertia: f64,
+    /// What the edge is: a mesh or a shaft segment.
+    pub(crate) edge: Edge,
+    /// The parent rotor's slot in the sized right-hand side, where the drive rotor is slot
+    /// 0 and the child of edge `i` is slot `i + 1`: at most `i`.
+    pub(crate) parent_slot: usize,
+    /// Whether the child rotor is `r[1]` (else `r[0]`).
+    pub(crate) child_second: bool,
 }
 
 impl Step {
-    /// The step of tree edge `e`.
-    pub(crate) fn new(e: &TreeEdge, meshes: &[MeshData], rotors: &[Rotor]) -> Self {
+    /// The step of tree edge `e`, whose parent rotor has slot `parent_slot`.
+    pub(crate) fn new(
+        e: &TreeEdge,
+        parent_slot: usize,
+        meshes: &[MeshData],
+        rotors: &[Rotor],
+    ) -> Self {
         let (parent, child) = (e.parent, e.child);
         let (drag, viscous) = (rotors[child].drag_torque, rotors[child].viscous_drag);
         let inv_inertia = rotors[child].inv_inertia;
@@ -61,6 +117,9 @@ impl Step {
                     drag,
                     viscous,
                     inv_inertia,
+                    edge: e.edge,
+                    parent_slot,
+                    child_second: child_is_gear,
                 }
             }
             Edge::Twist { .. } => Self {
@@ -74,6 +133,9 @@ impl Step {
                 drag,
                 viscous,
                 inv_inertia,
+                edge: e.edge,
+                parent_slot,
+                child_second: true,
             },
         }
     }
@@ -106,26 +168,191 @@ impl GearTrain {
     /// If `y` or `dydt` is not of the state's length.
     #[inline]
     pub(crate) fn rhs_fast(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
+        (self.kernel.0)(self, t, y, dydt);
+    }
+
+    /// The right-hand side of a tree of at most [`STACK_ROTORS`] rotors, its buffers on
+    /// the stack.
+    fn rhs_tree(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let nr = self.rotors.len();
-        if nr <= STACK_ROTORS && !self.has_loops {
-            // The common case: a tree of a few rotors.
-            let mut buf = [[0.0; STACK_ROTORS]; 2];
-            let [omega, torque] = &mut buf;
-            let b = Rotors {
-                omega: &mut omega[..nr],
-                torque: &mut torque[..nr],
-                eps: &mut [],
-                eps_rate: &mut [],
+        let mut buf = [[0.0; STACK_ROTORS]; 2];
+        let [omega, torque] = &mut buf;
+        let b = Rotors {
+            omega: &mut omega[..nr],
+            torque: &mut torque[..nr],
+            eps: &mut [],
+            eps_rate: &mut [],
+        };
+        self.rhs_with::<false>(t, y, dydt, b);
+    }
+
+    /// The right-hand side of a tree of `R` rotors (`R - 1` edges) and `L` laterally free
+    /// bodies, driven by a torque if `TORQUE` (else by a prescribed motion), with every
+    /// length known to the compiler.
+    ///
+    /// The rotors are numbered by slot (the drive rotor 0, the child of edge `i` slot
+    /// `i + 1`) so that the loops over the edges, unrolled, address the rotors' speeds
+    /// and torques at fixed places, and each mesh's gap gradients are spread over all
+    /// `L` bodies ([`MeshData::dense_gradient`]), so that no body is looked up: the
+    /// buffers stay in registers. The terms are those of [`rhs_with`](Self::rhs_with);
+    /// three things differ by rounding only: each rotor's and body's loads are summed in
+    /// the order of the tree edges, a gap sums its lateral terms in the order of the
+    /// bodies, and without friction the lateral forces are the normal forces times the
+    /// global gap gradients rather than the mesh-frame forces turned to the global frame.
+    #[inline(never)]
+    fn rhs_sized<const R: usize, const L: usize, const TORQUE: bool>(
+        &self,
+        t: f64,
+        y: &[f64],
+        dydt: &mut [f64],
+    ) {
+        let n = self.positions;
+        assert!(y.len() == 2 * n && dydt.len() == 2 * n, "state length");
+        let ne = R - 1;
+        let rates = ne + 2 * L;
+        let (pos, vel) = y.split_at(n);
+        let (q, v) = (&pos[..rates], &vel[..rates]);
+        let steps = &self.steps[..ne];
+        let lateral = &self.lateral[..L];
+        let mut lat = [[0.0; L]; 4];
+        lat[0].copy_from_slice(&q[ne..ne + L]);
+        lat[1].copy_from_slice(&q[ne + L..]);
+        lat[2].copy_from_slice(&v[ne..ne + L]);
+        lat[3].copy_from_slice(&v[ne + L..]);
+        let [px, py, vx, vy] = lat;
+        let (theta0, omega0, alpha0) = match &self.drive {
+            PinionDrive::Prescribed(m) if !TORQUE => m.kinematics(t),
+            PinionDrive::Torque(_) if TORQUE => (pos[n - 1], vel[n - 1], 0.0),
+            _ => unreachable!("the drive is not of the kernel's kind"),
+        };
+        let root = &self.rotors[self.root];
+        let mut omega = [0.0; R];
+        let mut torque = [0.0; R];
+        omega[0] = omega0;
+        torque[0] = -(root.drag_torque + root.viscous_drag * omega0);
+        for (i, st) in steps.iter().enumerate() {
+            let w = (st.k * pick_upto(&omega, i, st.parent_slot) + st.s * v[i]) * st.inv;
+            omega[i + 1] = w;
+            torque[i + 1] = -(st.drag + st.viscous * w);
+        }
+        let mut fx = [0.0; L];
+        let mut fy = [0.0; L];
+        for (l, b) in lateral.iter().enumerate() {
+            fx[l] = -(b.stiffness[0] * px[l] + b.damping[0] * vx[l]);
+            fy[l] = -(b.stiffness[1] * py[l] + b.damping[1] * vy[l]);
+        }
+        for (i, st) in steps.iter().enumerate() {
+            let Edge::Mesh {
+                mesh,
+                child_is_gear,
+            } = st.edge
+            else {
+                continue;
             };
-            self.rhs_with::<false>(t, y, dydt, b);
-        } else {
-            self.rhs_general(t, y, dydt);
+            let m = &self.meshes[mesh];
+            let friction = m.pair.has_friction;
+            let [ex, ey] = m.frame;
+            let d = &m.dense_gradient;
+            let (z, zdot) = (q[i], v[i]);
+            let mut gap = [-z; 2];
+            let mut rate = [-zdot; 2];
+            for f in 0..2 {
+                // In the order `X_p, X_g, Y_p, Y_g` when the pinion's body comes first.
+                for (axis, (p, u)) in [(&px, &vx), (&py, &vy)].into_iter().enumerate() {
+                    for l in 0..L {
+                        gap[f] += d[f][axis][l] * p[l];
+                        rate[f] += d[f][axis][l] * u[l];
+                    }
+                }
+            }
+            // The mesh-frame lateral rates, which only friction reads.
+            let mut local = [0.0; 4];
+            if friction {
+                for role in 0..2 {
+                    if let Some(l) = m.lateral[role] {
+                        let (u, w) = (pick(&vx, l), pick(&vy, l));
+                        local[role] = ex[0] * u + ex[1] * w;
+                        local[2 + role] = ey[0] * u + ey[1] * w;
+                    }
+                }
+            }
+            let (w_child, w_parent) = (omega[i + 1], pick_upto(&omega, i, st.parent_slot));
+            let (wp, wg) = if child_is_gear {
+                (w_parent, w_child)
+            } else {
+                (w_child, w_parent)
+            };
+            let qdot = [wp, wg, local[0], local[1], local[2], local[3]];
+            let angle = m.angle_ratio * theta0 + m.phase_angle;
+            let mut f = [0.0; 6];
+            let (normal, _) = m.pair.mesh_into(angle, gap, rate, &qdot, false, &mut f);
+            let (t_child, t_parent) = if child_is_gear {
+                (f[1], f[0])
+            } else {
+                (f[0], f[1])
+            };
+            torque[i + 1] += t_child;
+            let t = pick_upto(&torque, i, st.parent_slot) + t_parent;
+            put_upto(&mut torque, i, st.parent_slot, t);
+            if friction {
+                // Friction acts in the mesh frame: its forces turned to the global one.
+                for role in 0..2 {
+                    if let Some(l) = m.lateral[role] {
+                        let (a, c) = (f[2 + role], f[4 + role]);
+                        let x = pick(&fx, l) + (a * ex[0] + c * ey[0]);
+                        put(&mut fx, l, x);
+                        let y = pick(&fy, l) + (a * ex[1] + c * ey[1]);
+                        put(&mut fy, l, y);
+                    }
+                }
+            } else {
+                // Without friction the lateral forces are the normal forces along the
+                // gap gradients, which are already global.
+                for l in 0..L {
+                    fx[l] += (0.0 - normal[0] * d[0][0][l]) - normal[1] * d[1][0][l];
+                    fy[l] += (0.0 - normal[0] * d[0][1][l]) - normal[1] * d[1][1][l];
+                }
+            }
+        }
+        for (i, st) in steps.iter().enumerate() {
+            if let Edge::Twist { twist } = st.edge {
+                // A tree segment joins parent (its first rotor) to child.
+                let tw = &self.twists[twist];
+                let load = tw.stiffness * q[i] + tw.damping * v[i];
+                let t = pick_upto(&torque, i, st.parent_slot) + load;
+                put_upto(&mut torque, i, st.parent_slot, t);
+                torque[i + 1] -= load;
+            }
+        }
+        let alpha = &mut torque;
+        alpha[0] = match &self.drive {
+            PinionDrive::Torque(tp) if TORQUE => (alpha[0] + tp(t)) * root.inv_inertia,
+            _ => alpha0,
+        };
+        let (dp, dv) = dydt.split_at_mut(n);
+        for (i, st) in steps.iter().enumerate() {
+            alpha[i + 1] *= st.inv_inertia;
+            let (a_child, a_parent) = (alpha[i + 1], pick_upto(alpha, i, st.parent_slot));
+            let (a1, a0) = if st.child_second {
+                (a_child, a_parent)
+            } else {
+                (a_parent, a_child)
+            };
+            dv[i] = st.c[1] * a1 - st.c[0] * a0;
+        }
+        for (l, b) in lateral.iter().enumerate() {
+            dv[ne + l] = fx[l] * b.inv_mass;
+            dv[ne + L + l] = fy[l] * b.inv_mass;
+        }
+        dp[..rates].copy_from_slice(v);
+        if TORQUE {
+            dp[n - 1] = vel[n - 1];
+            dv[n - 1] = alpha[0];
         }
     }
 
-    /// The right-hand side of a train with loops or with many rotors, kept out of line so
-    /// that the common case stays small.
-    #[inline(never)]
+    /// The right-hand side of a train with loops or with more than [`STACK_ROTORS`]
+    /// rotors.
     fn rhs_general(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
         let nr = self.rotors.len();
         if nr <= STACK_ROTORS {
@@ -318,6 +545,161 @@ impl GearTrain {
             if LOOPS {
                 r.eps[st.child] = (st.k * r.eps[st.parent] + st.s * q) * st.inv;
                 r.eps_rate[st.child] = (st.k * r.eps_rate[st.parent] + st.s * v) * st.inv;
+            }
+        }
+    }
+}
+
+/// `a[i]`, read with a comparison per entry so that a small array indexed by a value
+/// known only at run time can stay in registers.
+#[inline(always)]
+fn pick<const N: usize>(a: &[f64; N], i: usize) -> f64 {
+    pick_upto(a, N.saturating_sub(1), i)
+}
+
+/// `a[i]` for an `i` known to be at most `k`: with `k` a constant, only the first `k + 1`
+/// entries are compared (none for `k = 0`).
+#[inline(always)]
+fn pick_upto<const N: usize>(a: &[f64; N], k: usize, i: usize) -> f64 {
+    let mut x = a[0];
+    for (j, &v) in a.iter().enumerate().take(k + 1).skip(1) {
+        if j == i {
+            x = v;
+        }
+    }
+    x
+}
+
+/// `a[i] = x`, written with a comparison per entry (see [`pick`]).
+#[inline(always)]
+fn put<const N: usize>(a: &mut [f64; N], i: usize, x: f64) {
+    put_upto(a, N.saturating_sub(1), i, x);
+}
+
+/// `a[i] = x` for an `i` known to be at most `k` (see [`pick_upto`]).
+#[inline(always)]
+fn put_upto<const N: usize>(a: &mut [f64; N], k: usize, i: usize, x: f64) {
+    if k == 0 {
+        a[0] = x;
+        return;
+    }
+    for (j, v) in a.iter_mut().enumerate().take(k + 1) {
+        if j == i {
+            *v = x;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use crate::train::{Body, GearTrain, Mesh, Segment, Shaft};
+    use crate::{CoulombFriction, GearPair, PinionDrive, PrescribedMotion};
+
+    /// A train of two or three rotors: `input` meshes with `a`; with `third`, `a` drives
+    /// `b` through a torsional shaft (`Some(true)`) or a mesh (`Some(false)`). `free`
+    /// says which of `input`, `a`, `b` and `a2` (a body rigidly on `a`'s shaft) move
+    /// laterally; `swap` makes `a` the pinion of the first mesh.
+    fn small_train(
+        third: Option<bool>,
+        free: [bool; 4],
+        swap: bool,
+        friction: bool,
+        torque: bool,
+        psi: f64,
+    ) -> GearTrain {
+        let friction = if friction {
+            CoulombFriction::paper()
+        } else {
+            CoulombFriction::none()
+        };
+        let pair = GearPair::builder().friction(friction).build().unwrap();
+        let body = |name: &str, inertia: f64, free: bool| {
+            let b = Body::new(name, inertia).drag_torque(0.3).viscous_drag(2e-4);
+            if free {
+                b.lateral_each(0.7, [2e8, 1.1e8], [300.0, 150.0])
+            } else {
+                b
+            }
+        };
+        let (p, g) = if swap { ("a", "input") } else { ("input", "a") };
+        let mut b = GearTrain::builder()
+            .body(body("input", 1e-4, free[0]))
+            .body(body("a", 3e-4, free[1]))
+            .body(body("a2", 1e-4, free[3]))
+            .mesh(Mesh::from_pair(p, g, &pair).centre_line_angle(psi));
+        let shaft = Shaft::new("a").then(Segment::Rigid, "a2");
+        b = match third {
+            None => b.shaft(shaft),
+            Some(true) => b.body(body("b", 2e-4, free[2])).shaft(shaft.then(
+                Segment::Torsional {
+                    stiffness: 3e4,
+                    damping: 0.02,
+                },
+                "b",
+            )),
+            Some(false) => b.body(body("b", 2e-4, free[2])).shaft(shaft).mesh(
+                Mesh::from_pair("a2", "b", &pair)
+                    .name_as("second")
+                    .centre_line_angle(psi + 1.0),
+            ),
+        };
+        let drive = if torque {
+            PinionDrive::torque(|t| 3.0 + 50.0 * t)
+        } else {
+            PrescribedMotion::new(100.0, 800.0, 30.0, 0.2)
+                .unwrap()
+                .into()
+        };
+        b.drive("input", drive).build().unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// The sized right-hand side of a small tree agrees with the general tree kernel
+        /// to rounding, for any shape it covers and any state.
+        #[test]
+        fn the_sized_kernel_agrees_with_the_general_one(
+            third in prop::option::of(any::<bool>()),
+            free in prop::array::uniform4(any::<bool>()),
+            swap in any::<bool>(),
+            friction in any::<bool>(),
+            torque in any::<bool>(),
+            psi in -3.0..3.0f64,
+            state in prop::collection::vec(-1.0..1.0f64, 32),
+            t in 0.0..0.1f64,
+        ) {
+            let train = small_train(third, free, swap, friction, torque, psi);
+            let n = train.positions();
+            let eta = train.mesh_pair(0).half_backlash();
+            // Relative coordinates a few backlashes wide (both flanks visited), lateral
+            // motion of micrometres, rates to match.
+            let y: Vec<f64> = (0..2 * n)
+                .map(|i| {
+                    let scale = if i < n { 3.0 * eta } else { 3.0 };
+                    state[i % state.len()] * scale
+                })
+                .collect();
+            let mut sized = vec![0.0; 2 * n];
+            let mut general = vec![0.0; 2 * n];
+            train.rhs_fast(t, &y, &mut sized);
+            train.rhs_tree(t, &y, &mut general);
+            // Each block (position rates, edge accelerations, X, Y accelerations) to
+            // 1e-12 of its largest entry.
+            let (ne, nl) = (train.edges.len(), train.lateral.len());
+            let blocks = [(0, n), (n, n + ne), (n + ne, n + ne + nl), (n + ne + nl, 2 * n)];
+            for (a, b) in blocks {
+                let scale = general[a..b].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for i in a..b {
+                    prop_assert!(
+                        (sized[i] - general[i]).abs() <= 1e-12 * scale,
+                        "entry {i}: {} against {} (scale {scale:e})",
+                        sized[i],
+                        general[i]
+                    );
+                }
             }
         }
     }
