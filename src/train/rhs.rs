@@ -206,10 +206,12 @@ impl GearTrain {
         y: &[f64],
         dydt: &mut [f64],
     ) {
-        let n = self.positions;
-        assert!(y.len() == 2 * n && dydt.len() == 2 * n, "state length");
         let ne = R - 1;
         let rates = ne + 2 * L;
+        // The state's length follows from the kernel's size.
+        let n = rates + usize::from(TORQUE);
+        debug_assert_eq!(n, self.positions);
+        assert!(y.len() == 2 * n && dydt.len() == 2 * n, "state length");
         let (pos, vel) = y.split_at(n);
         let (q, v) = (&pos[..rates], &vel[..rates]);
         let steps = &self.steps[..ne];
@@ -251,7 +253,6 @@ impl GearTrain {
             };
             let m = &self.meshes[mesh];
             let friction = m.pair.has_friction;
-            let [ex, ey] = m.frame;
             let d = &m.dense_gradient;
             let (z, zdot) = (q[i], v[i]);
             let mut gap = [-z; 2];
@@ -268,6 +269,7 @@ impl GearTrain {
             // The mesh-frame lateral rates, which only friction reads.
             let mut local = [0.0; 4];
             if friction {
+                let [ex, ey] = m.frame;
                 for role in 0..2 {
                     if let Some(l) = m.lateral[role] {
                         let (u, w) = (pick(&vx, l), pick(&vy, l));
@@ -296,6 +298,7 @@ impl GearTrain {
             put_upto(&mut torque, i, st.parent_slot, t);
             if friction {
                 // Friction acts in the mesh frame: its forces turned to the global one.
+                let [ex, ey] = m.frame;
                 for role in 0..2 {
                     if let Some(l) = m.lateral[role] {
                         let (a, c) = (f[2 + role], f[4 + role]);
