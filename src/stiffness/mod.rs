@@ -32,6 +32,7 @@ mod tooth;
 
 pub use constant::ConstantStiffness;
 pub use excitation::StaticTransmissionError;
+#[cfg(feature = "serde")]
 pub(crate) use iso6336::widest_transition;
 pub use iso6336::{ISO_Q_COEFFICIENTS, ISO_STEEL_MODULUS, Iso6336Stiffness, q_prime};
 pub use potential::{
