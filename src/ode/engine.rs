@@ -54,6 +54,20 @@ pub(crate) const MAX_STAGES: usize = 16;
 /// length the compiler knows to be `n` and need no bounds checks.
 type Stages<'a, T> = [&'a mut [T]; MAX_STAGES];
 
+/// The error weights `sk_i = atol_i + rtol max(|y_i|, |y_new_i|)`'s tolerances.
+#[derive(Clone, Copy)]
+struct Weights<'a, T> {
+    rtol: T,
+    atol: &'a Atol<T>,
+}
+
+/// Where DOP853's end of an attempt writes: the new state, `b.k` and `e5.k`.
+struct Dop853Out<'a, T> {
+    y_new: &'a mut [T],
+    b_sum: &'a mut [T],
+    e5_sum: &'a mut [T],
+}
+
 /// Workspace of one solve, allocated once; the coefficients are the constants of the
 /// method `M`, so the stage loops are specialised per method at compile time.
 pub(crate) struct Engine<T, M> {
@@ -301,7 +315,6 @@ impl<T: Float, M: Scheme> Engine<T, M> {
     ) -> (T, bool) {
         let n = self.n;
         let y = &y[..n];
-        let one = T::one();
         let tab = &M::TAB;
         let Engine {
             k,
@@ -330,84 +343,133 @@ impl<T: Float, M: Scheme> Engine<T, M> {
         Self::stage(sys, &mut ks, ytmp, y_new, 10, from);
         Self::stage(sys, &mut ks, ytmp, y_new, 11, from);
         const { assert!(M::TAB.n_main <= 12) };
-        let mut finite = true;
         match tab.error {
-            ErrorEstimator::None => {
-                Self::lincomb(&ks, n, tab.b, Some((y, h)), y_new);
-                for &v in y_new.iter() {
-                    finite &= v.is_finite();
-                }
-                for kj in &ks[..tab.n_main] {
-                    for &v in kj.iter() {
-                        finite &= v.is_finite();
-                    }
-                }
-                (T::zero(), finite)
-            }
+            ErrorEstimator::None => Self::fixed_step_end(&ks, y, h, y_new),
             ErrorEstimator::Embedded(e) => {
-                // DOPRI5: err = sqrt(sum (h e.k / sk)^2 / n).
-                Self::lincomb(&ks, n, e, None, ytmp);
-                for &yn in y_new.iter() {
-                    finite &= yn.is_finite();
-                }
-                let mut err = T::zero();
-                let term = |i: usize, sk: T| {
-                    let ei = ytmp[i] * h;
-                    err = err + (ei / sk) * (ei / sk);
-                };
-                match atol {
-                    Atol::Scalar(a) => Self::sum_sq(y, y_new, rtol, |_| *a, term),
-                    Atol::PerComponent(v) => {
-                        let v = &v[..n];
-                        Self::sum_sq(y, y_new, rtol, |i| v[i], term)
-                    }
-                }
-                let err = (err / cst(n as f64)).sqrt();
-                (err, finite && Self::norm_ok(err, &ks))
+                Self::embedded_error(&ks, e, y, y_new, h, Weights { rtol, atol }, ytmp)
             }
             ErrorEstimator::Dop853 { e5, bhh } => {
-                // DOP853: the 5th- and 3rd-order estimators, combined.
-                Self::lincomb(&ks, n, tab.b, None, ytmp);
-                Self::lincomb(&ks, n, e5, None, scratch2);
-                for i in 0..n {
-                    let yn = y[i] + h * ytmp[i];
-                    y_new[i] = yn;
-                    finite &= yn.is_finite();
-                }
-                let mut err = T::zero();
-                let mut err2 = T::zero();
-                let term = |i: usize, sk: T| {
-                    // K4 - BHH1 K1 - BHH2 K9 - BHH3 K12, term by term as in DOP853.
-                    let mut e3 = ytmp[i];
-                    for &(j, c) in bhh {
-                        e3 = e3 - cst::<T>(c) * ks[j][i];
-                    }
-                    err2 = err2 + (e3 / sk) * (e3 / sk);
-                    let e = scratch2[i];
-                    err = err + (e / sk) * (e / sk);
+                let out = Dop853Out {
+                    y_new,
+                    b_sum: ytmp,
+                    e5_sum: scratch2,
                 };
-                match atol {
-                    Atol::Scalar(a) => Self::sum_sq(y, y_new, rtol, |_| *a, term),
-                    Atol::PerComponent(v) => {
-                        let v = &v[..n];
-                        Self::sum_sq(y, y_new, rtol, |i| v[i], term)
-                    }
-                }
-                if (err.is_infinite() || err2.is_infinite()) && !(err.is_nan() || err2.is_nan()) {
-                    // The sums overflowed (weights far below the error): a rejection,
-                    // rather than the NaN of inf / inf below.
-                    return (T::infinity(), finite && Self::norm_ok(T::infinity(), &ks));
-                }
-                let mut deno = err + cst::<T>(0.01) * err2;
-                if deno <= T::zero() {
-                    deno = one;
-                }
-                // Hairer's |h| err sqrt(1 / (n deno)), written so that a subnormal deno
-                // cannot overflow the reciprocal.
-                let err = h.abs() * err / (cst::<T>(n as f64) * deno).sqrt();
-                (err, finite && Self::norm_ok(err, &ks))
+                Self::dop853_error(&ks, e5, bhh, y, h, Weights { rtol, atol }, out)
             }
         }
+    }
+
+    /// The end of a fixed-step attempt: `y_new` from the weights, a zero error and whether
+    /// the new state and every stage are finite.
+    #[inline(always)]
+    fn fixed_step_end(ks: &Stages<'_, T>, y: &[T], h: T, y_new: &mut [T]) -> (T, bool) {
+        let n = y.len();
+        Self::lincomb(ks, n, M::TAB.b, Some((y, h)), y_new);
+        let mut finite = true;
+        for &v in y_new.iter() {
+            finite &= v.is_finite();
+        }
+        for kj in &ks[..M::TAB.n_main] {
+            for &v in kj.iter() {
+                finite &= v.is_finite();
+            }
+        }
+        (T::zero(), finite)
+    }
+
+    /// The weighted sum of [`sum_sq`](Self::sum_sq) for either kind of `atol`.
+    #[inline(always)]
+    fn weighted(y: &[T], y_new: &[T], tol: Weights<'_, T>, term: impl FnMut(usize, T)) {
+        let Weights { rtol, atol } = tol;
+        match atol {
+            Atol::Scalar(a) => Self::sum_sq(y, y_new, rtol, |_| *a, term),
+            Atol::PerComponent(v) => {
+                let v = &v[..y.len()];
+                Self::sum_sq(y, y_new, rtol, |i| v[i], term)
+            }
+        }
+    }
+
+    /// DOPRI5's error norm `sqrt(sum (h e.k / sk)^2 / n)` of an attempt whose `y_new` the
+    /// FSAL stage formed (`scratch` receives `e.k`), and whether everything stayed finite.
+    #[inline(always)]
+    fn embedded_error(
+        ks: &Stages<'_, T>,
+        e: Row,
+        y: &[T],
+        y_new: &[T],
+        h: T,
+        tol: Weights<'_, T>,
+        scratch: &mut [T],
+    ) -> (T, bool) {
+        let n = y.len();
+        Self::lincomb(ks, n, e, None, scratch);
+        let mut finite = true;
+        for &yn in y_new.iter() {
+            finite &= yn.is_finite();
+        }
+        let mut err = T::zero();
+        let term = |i: usize, sk: T| {
+            let ei = scratch[i] * h;
+            err = err + (ei / sk) * (ei / sk);
+        };
+        Self::weighted(y, y_new, tol, term);
+        let err = (err / cst(n as f64)).sqrt();
+        (err, finite && Self::norm_ok(err, ks))
+    }
+
+    /// DOP853's end of an attempt: `y_new`, the 5th- and 3rd-order error estimators
+    /// combined as in Hairer's code, and whether everything stayed finite.
+    #[inline(always)]
+    fn dop853_error(
+        ks: &Stages<'_, T>,
+        e5: Row,
+        bhh: Row,
+        y: &[T],
+        h: T,
+        tol: Weights<'_, T>,
+        out: Dop853Out<'_, T>,
+    ) -> (T, bool) {
+        let n = y.len();
+        let Dop853Out {
+            y_new,
+            b_sum,
+            e5_sum,
+        } = out;
+        Self::lincomb(ks, n, M::TAB.b, None, b_sum);
+        Self::lincomb(ks, n, e5, None, e5_sum);
+        let mut finite = true;
+        for i in 0..n {
+            let yn = y[i] + h * b_sum[i];
+            y_new[i] = yn;
+            finite &= yn.is_finite();
+        }
+        let mut err = T::zero();
+        let mut err2 = T::zero();
+        let term = |i: usize, sk: T| {
+            // K4 - BHH1 K1 - BHH2 K9 - BHH3 K12, term by term as in DOP853.
+            let mut e3 = b_sum[i];
+            for &(j, c) in bhh {
+                e3 = e3 - cst::<T>(c) * ks[j][i];
+            }
+            err2 = err2 + (e3 / sk) * (e3 / sk);
+            let e = e5_sum[i];
+            err = err + (e / sk) * (e / sk);
+        };
+        Self::weighted(y, y_new, tol, term);
+        if (err.is_infinite() || err2.is_infinite()) && !(err.is_nan() || err2.is_nan()) {
+            // The sums overflowed (weights far below the error): a rejection, rather than
+            // the NaN of inf / inf below.
+            return (T::infinity(), finite && Self::norm_ok(T::infinity(), ks));
+        }
+        let mut deno = err + cst::<T>(0.01) * err2;
+        if deno <= T::zero() {
+            deno = T::one();
+        }
+        // Hairer's |h| err sqrt(1 / (n deno)), written so that a subnormal deno cannot
+        // overflow the reciprocal.
+        let err = h.abs() * err / (cst::<T>(n as f64) * deno).sqrt();
+        (err, finite && Self::norm_ok(err, ks))
     }
 
     /// Evaluates `f(t_c1, y_new)` into the FSAL stage when the method needs it after
