@@ -166,6 +166,7 @@ impl fmt::Debug for GearTrain {
             .field("rotors", &self.rotors.len())
             .field("drive_body", &self.bodies[self.drive_body].name)
             .field("drive", &self.drive)
+            .field("kernel", &self.kernel.kind)
             .finish()
     }
 }

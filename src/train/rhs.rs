@@ -7,13 +7,14 @@
 //!   rotors and bodies in registers;
 //! - other trees of up to [`STACK_ROTORS`] rotors: the lateral forces accumulated in place
 //!   in the derivative and the rotor buffers on the stack;
-//! - trains with loops or more rotors: the same, with the rotors' deviations from the
-//!   rigid kinematics, and the thread's scratch space above [`STACK_ROTORS`] rotors.
+//! - trains with loops (then with the rotors' deviations from the rigid kinematics) or
+//!   with more than [`STACK_ROTORS`] rotors (then in the thread's scratch space): the
+//!   same code.
 //!
 //! The arithmetic is the pair's, operation for operation, so that a two-gear train's
 //! right-hand side equals [`GearPair`](crate::GearPair)'s bit for bit
-//! (`tests/train/reduction.rs`, `tests/train/random.rs`); the kernels agree with each
-//! other to rounding (the tests at the end of this file).
+//! (`tests/train/reduction.rs`, `tests/train/random.rs`); the sized kernel agrees with the
+//! stack-buffer one to rounding (the test at the end of this file).
 
 use super::model::{Edge, GearTrain, MeshData, Rotor, TreeEdge};
 use crate::pair::PinionDrive;
@@ -27,22 +28,44 @@ pub(crate) const SIZED_LATERAL: usize = 3;
 
 /// The right-hand side a train uses, chosen for its size and shape when it is built.
 #[derive(Clone, Copy)]
-pub(crate) struct Kernel(fn(&GearTrain, f64, &[f64], &mut [f64]));
+pub(crate) struct Kernel {
+    rhs: fn(&GearTrain, f64, &[f64], &mut [f64]),
+    /// Which one it is (shown by `GearTrain`'s `Debug`).
+    pub(crate) kind: KernelKind,
+}
+
+/// Which of the right-hand sides a train uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(crate) enum KernelKind {
+    /// [`GearTrain::rhs_sized`] for `rotors` rotors and `lateral` laterally free bodies.
+    Sized { rotors: usize, lateral: usize },
+    /// The stack-buffer tree kernel.
+    Tree,
+    /// The kernel for loops or many rotors.
+    General,
+}
 
 impl Kernel {
     /// The right-hand side of a train of `rotors` rotors and `lateral` laterally free
-    /// bodies, with loops or without.
+    /// bodies, with loops or without, driven by a torque or by a prescribed motion.
     pub(crate) fn choose(rotors: usize, lateral: usize, loops: bool, torque: bool) -> Self {
         macro_rules! sized {
             ($r:literal, $l:literal) => {
-                if torque {
-                    GearTrain::rhs_sized::<$r, $l, true>
-                } else {
-                    GearTrain::rhs_sized::<$r, $l, false>
+                Self {
+                    rhs: if torque {
+                        GearTrain::rhs_sized::<$r, $l, true>
+                    } else {
+                        GearTrain::rhs_sized::<$r, $l, false>
+                    },
+                    kind: KernelKind::Sized {
+                        rotors: $r,
+                        lateral: $l,
+                    },
                 }
             };
         }
-        Self(match (rotors, lateral, loops) {
+        let other = |rhs, kind| Self { rhs, kind };
+        match (rotors, lateral, loops) {
             (2, 0, false) => sized!(2, 0),
             (2, 1, false) => sized!(2, 1),
             (2, 2, false) => sized!(2, 2),
@@ -51,9 +74,9 @@ impl Kernel {
             (3, 1, false) => sized!(3, 1),
             (3, 2, false) => sized!(3, 2),
             (3, 3, false) => sized!(3, 3),
-            (r, _, false) if r <= STACK_ROTORS => GearTrain::rhs_tree,
-            _ => GearTrain::rhs_general,
-        })
+            (r, _, false) if r <= STACK_ROTORS => other(GearTrain::rhs_tree, KernelKind::Tree),
+            _ => other(GearTrain::rhs_general, KernelKind::General),
+        }
     }
 }
 
@@ -168,7 +191,7 @@ impl GearTrain {
     /// If `y` or `dydt` is not of the state's length.
     #[inline]
     pub(crate) fn rhs_fast(&self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        (self.kernel.0)(self, t, y, dydt);
+        (self.kernel.rhs)(self, t, y, dydt);
     }
 
     /// The right-hand side of a tree of at most [`STACK_ROTORS`] rotors, its buffers on
@@ -193,12 +216,15 @@ impl GearTrain {
     /// The rotors are numbered by slot (the drive rotor 0, the child of edge `i` slot
     /// `i + 1`) so that the loops over the edges, unrolled, address the rotors' speeds
     /// and torques at fixed places, and each mesh's gap gradients are spread over all
-    /// `L` bodies ([`MeshData::dense_gradient`]), so that no body is looked up: the
-    /// buffers stay in registers. The terms are those of [`rhs_with`](Self::rhs_with);
-    /// three things differ by rounding only: each rotor's and body's loads are summed in
-    /// the order of the tree edges, a gap sums its lateral terms in the order of the
+    /// `L` bodies ([`MeshData::dense_gradient`]), so that without friction no body is
+    /// looked up: the buffers stay in registers. The terms are those of
+    /// [`rhs_with`](Self::rhs_with); three things differ by rounding only: the meshes'
+    /// loads on each rotor and body are summed in the order of the tree edges (the
+    /// shafts' after them, as there), a gap sums its lateral terms in the order of the
     /// bodies, and without friction the lateral forces are the normal forces times the
     /// global gap gradients rather than the mesh-frame forces turned to the global frame.
+    /// (A non-finite state of one body then reaches every body's derivative, where the
+    /// other kernels keep it to the meshes that body is in.)
     #[inline(never)]
     fn rhs_sized<const R: usize, const L: usize, const TORQUE: bool>(
         &self,
@@ -595,22 +621,50 @@ fn put_upto<const N: usize>(a: &mut [f64; N], k: usize, i: usize, x: f64) {
 
 #[cfg(test)]
 mod tests {
-    use proptest::prelude::*;
-
+    use super::KernelKind;
     use crate::train::{Body, GearTrain, Mesh, Segment, Shaft};
     use crate::{CoulombFriction, GearPair, PinionDrive, PrescribedMotion};
 
-    /// A train of two or three rotors: `input` meshes with `a`; with `third`, `a` drives
-    /// `b` through a torsional shaft (`Some(true)`) or a mesh (`Some(false)`). `free`
-    /// says which of `input`, `a`, `b` and `a2` (a body rigidly on `a`'s shaft) move
-    /// laterally; `swap` makes `a` the pinion of the first mesh.
+    /// How the third rotor (if any) joins the train `input` - `a` (`a2` rigidly on `a`'s
+    /// shaft).
+    #[derive(Debug, Clone, Copy)]
+    enum Third {
+        /// None: two rotors.
+        None,
+        /// `b` on `a`'s shaft through a torsional segment.
+        Torsional,
+        /// `b` meshing with `a2`, `a2` the pinion.
+        Mesh,
+        /// `b` meshing with `a2`, `b` the pinion (the child is the pinion).
+        MeshChildPinion,
+        /// `b` meshing with `input`, which is the pinion there if it is in its mesh with
+        /// `a` (the drive rotor has two children).
+        Fan,
+        /// `input` turns `b` through a torsional segment and `b` meshes with `a` (the
+        /// first tree edge a shaft).
+        TwistFirst,
+    }
+
+    const THIRDS: [Third; 6] = [
+        Third::None,
+        Third::Torsional,
+        Third::Mesh,
+        Third::MeshChildPinion,
+        Third::Fan,
+        Third::TwistFirst,
+    ];
+
+    /// The train of shape `third`; `free` says which of `input`, `a`, `a2`, `b` move
+    /// laterally (listed in the order `free_order` gives, so that a mesh may meet its
+    /// bodies in either order); `swap` makes `a` the pinion of its mesh with the drive's
+    /// rotor.
     fn small_train(
-        third: Option<bool>,
+        third: Third,
         free: [bool; 4],
+        reversed: bool,
         swap: bool,
         friction: bool,
         torque: bool,
-        psi: f64,
     ) -> GearTrain {
         let friction = if friction {
             CoulombFriction::paper()
@@ -626,27 +680,50 @@ mod tests {
                 b
             }
         };
-        let (p, g) = if swap { ("a", "input") } else { ("input", "a") };
-        let mut b = GearTrain::builder()
-            .body(body("input", 1e-4, free[0]))
-            .body(body("a", 3e-4, free[1]))
-            .body(body("a2", 1e-4, free[3]))
-            .mesh(Mesh::from_pair(p, g, &pair).centre_line_angle(psi));
+        let with_b = !matches!(third, Third::None);
+        let mut bodies = vec![
+            body("input", 1e-4, free[0]),
+            body("a", 3e-4, free[1]),
+            body("a2", 1e-4, free[2]),
+        ];
+        if with_b {
+            bodies.push(body("b", 2e-4, free[3]));
+        }
+        if reversed {
+            bodies.reverse();
+        }
+        let mut builder = GearTrain::builder();
+        for b in bodies {
+            builder = builder.body(b);
+        }
+        let first = if matches!(third, Third::TwistFirst) {
+            "b"
+        } else {
+            "input"
+        };
+        let (p, g) = if swap { ("a", first) } else { (first, "a") };
+        builder = builder.mesh(Mesh::from_pair(p, g, &pair).centre_line_angle(0.4));
         let shaft = Shaft::new("a").then(Segment::Rigid, "a2");
-        b = match third {
-            None => b.shaft(shaft),
-            Some(true) => b.body(body("b", 2e-4, free[2])).shaft(shaft.then(
-                Segment::Torsional {
-                    stiffness: 3e4,
-                    damping: 0.02,
-                },
-                "b",
-            )),
-            Some(false) => b.body(body("b", 2e-4, free[2])).shaft(shaft).mesh(
-                Mesh::from_pair("a2", "b", &pair)
-                    .name_as("second")
-                    .centre_line_angle(psi + 1.0),
-            ),
+        let torsional = Segment::Torsional {
+            stiffness: 3e4,
+            damping: 0.02,
+        };
+        let second = |p: &str, g: &str| {
+            Mesh::from_pair(p, g, &pair)
+                .name_as("second")
+                .centre_line_angle(-1.1)
+        };
+        builder = match third {
+            Third::None => builder.shaft(shaft),
+            Third::Torsional => builder.shaft(shaft.then(torsional, "b")),
+            Third::Mesh => builder.shaft(shaft).mesh(second("a2", "b")),
+            Third::MeshChildPinion => builder.shaft(shaft).mesh(second("b", "a2")),
+            // `input` keeps its role (and its teeth) in its second mesh.
+            Third::Fan if swap => builder.shaft(shaft).mesh(second("b", "input")),
+            Third::Fan => builder.shaft(shaft).mesh(second("input", "b")),
+            Third::TwistFirst => builder
+                .shaft(shaft)
+                .shaft(Shaft::new("input").then(torsional, "b")),
         };
         let drive = if torque {
             PinionDrive::torque(|t| 3.0 + 50.0 * t)
@@ -655,48 +732,90 @@ mod tests {
                 .unwrap()
                 .into()
         };
-        b.drive("input", drive).build().unwrap()
+        builder.drive("input", drive).build().unwrap()
     }
 
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(200))]
+    /// SplitMix64: a deterministic stream of states, so that every shape gets the same
+    /// kind of sampling.
+    struct Stream(u64);
 
-        /// The sized right-hand side of a small tree agrees with the general tree kernel
-        /// to rounding, for any shape it covers and any state.
-        #[test]
-        fn the_sized_kernel_agrees_with_the_general_one(
-            third in prop::option::of(any::<bool>()),
-            free in prop::array::uniform4(any::<bool>()),
-            swap in any::<bool>(),
-            friction in any::<bool>(),
-            torque in any::<bool>(),
-            psi in -3.0..3.0f64,
-            state in prop::collection::vec(-1.0..1.0f64, 32),
-            t in 0.0..0.1f64,
-        ) {
-            let train = small_train(third, free, swap, friction, torque, psi);
-            let n = train.positions();
-            let eta = train.mesh_pair(0).half_backlash();
+    impl Stream {
+        /// A value uniform in `[-1, 1)`.
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^= z >> 31;
+            (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// Every shape the sized kernel covers (two rotors, three joined by a shaft or a
+    /// mesh, a child pinion, a drive rotor with two children, a shaft as the first edge;
+    /// any bodies laterally free, in either order; either gear the pinion; with friction
+    /// or without; prescribed or torque drive) uses it, and at states a few backlashes
+    /// wide its right-hand side agrees with the stack-buffer kernel's to rounding.
+    #[test]
+    fn the_sized_kernel_agrees_with_the_general_one() {
+        let mut stream = Stream(0x5eed);
+        let mut sized_shapes = std::collections::HashSet::new();
+        for third in THIRDS {
+            for bits in 0..16u32 {
+                let free = [0, 1, 2, 3].map(|i| bits & (1 << i) != 0);
+                for flags in 0..16u32 {
+                    let [reversed, swap, friction, torque] =
+                        [0, 1, 2, 3].map(|i| flags & (1 << i) != 0);
+                    let train = small_train(third, free, reversed, swap, friction, torque);
+                    let (nr, nl) = (train.rotors.len(), train.lateral.len());
+                    let expected = if nr <= 3 && nl <= 3 {
+                        KernelKind::Sized {
+                            rotors: nr,
+                            lateral: nl,
+                        }
+                    } else {
+                        KernelKind::Tree
+                    };
+                    assert_eq!(train.kernel.kind, expected, "{third:?} {free:?}");
+                    if expected == KernelKind::Tree {
+                        continue;
+                    }
+                    sized_shapes.insert((expected, torque));
+                    check_against_tree(&train, &mut stream, torque);
+                }
+            }
+        }
+        // Every instantiation was reached: R = 2, 3 with L = 0..=3, both drive kinds.
+        assert_eq!(sized_shapes.len(), 16, "{sized_shapes:?}");
+    }
+
+    /// The sized and the stack-buffer right-hand sides of `train` at three states: each
+    /// block of the derivative (position rates, edge accelerations, `X`, `Y`
+    /// accelerations, the drive's acceleration) to 1e-12 of its largest entry.
+    fn check_against_tree(train: &GearTrain, stream: &mut Stream, torque: bool) {
+        let n = train.positions();
+        let eta = train.mesh_pair(0).half_backlash();
+        let (ne, nl) = (train.edges.len(), train.lateral.len());
+        for _ in 0..3 {
             // Relative coordinates a few backlashes wide (both flanks visited), lateral
             // motion of micrometres, rates to match.
             let y: Vec<f64> = (0..2 * n)
-                .map(|i| {
-                    let scale = if i < n { 3.0 * eta } else { 3.0 };
-                    state[i % state.len()] * scale
-                })
+                .map(|i| stream.next() * if i < n { 3.0 * eta } else { 3.0 })
                 .collect();
+            let t = 0.05 * (stream.next() + 1.0);
             let mut sized = vec![0.0; 2 * n];
             let mut general = vec![0.0; 2 * n];
             train.rhs_fast(t, &y, &mut sized);
             train.rhs_tree(t, &y, &mut general);
-            // Each block (position rates, edge accelerations, X, Y accelerations) to
-            // 1e-12 of its largest entry.
-            let (ne, nl) = (train.edges.len(), train.lateral.len());
-            let blocks = [(0, n), (n, n + ne), (n + ne, n + ne + nl), (n + ne + nl, 2 * n)];
+            let lat = n + ne;
+            let mut blocks = vec![(0, n), (n, lat), (lat, lat + nl), (lat + nl, lat + 2 * nl)];
+            if torque {
+                blocks.push((2 * n - 1, 2 * n));
+            }
             for (a, b) in blocks {
                 let scale = general[a..b].iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 for i in a..b {
-                    prop_assert!(
+                    assert!(
                         (sized[i] - general[i]).abs() <= 1e-12 * scale,
                         "entry {i}: {} against {} (scale {scale:e})",
                         sized[i],
