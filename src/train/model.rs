@@ -63,6 +63,22 @@ pub(crate) struct MeshData {
     pub(crate) dense_gradient: [[[f64; SIZED_LATERAL]; 2]; 2],
 }
 
+impl MeshData {
+    /// The global vector `(u, w)` in the mesh frame.
+    #[inline(always)]
+    pub(crate) fn to_mesh_frame(&self, u: f64, w: f64) -> (f64, f64) {
+        let [ex, ey] = self.frame;
+        (ex[0] * u + ex[1] * w, ey[0] * u + ey[1] * w)
+    }
+
+    /// The mesh-frame vector `(a, c)` in the global frame.
+    #[inline(always)]
+    pub(crate) fn to_global(&self, a: f64, c: f64) -> (f64, f64) {
+        let [ex, ey] = self.frame;
+        (a * ex[0] + c * ey[0], a * ex[1] + c * ey[1])
+    }
+}
+
 /// A torsional shaft segment between two rotors.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Twist {
@@ -311,17 +327,14 @@ impl GearTrain {
         let m = &self.meshes[i];
         let n = self.positions;
         let (ne, nl) = (self.edges.len(), self.lateral.len());
-        let [ex, ey] = m.frame;
         let mut lat = [0.0; 4];
         let mut lat_v = [0.0; 4];
         for role in 0..2 {
             if let Some(l) = m.lateral[role] {
                 let (px, py) = (y[ne + l], y[ne + nl + l]);
                 let (vx, vy) = (y[n + ne + l], y[n + ne + nl + l]);
-                lat[role] = ex[0] * px + ex[1] * py;
-                lat[2 + role] = ey[0] * px + ey[1] * py;
-                lat_v[role] = ex[0] * vx + ex[1] * vy;
-                lat_v[2 + role] = ey[0] * vx + ey[1] * vy;
+                (lat[role], lat[2 + role]) = m.to_mesh_frame(px, py);
+                (lat_v[role], lat_v[2 + role]) = m.to_mesh_frame(vx, vy);
             }
         }
         let [rp, rg] = m.rotors;
@@ -373,12 +386,11 @@ impl GearTrain {
             .mesh_into(k.angle, k.gap, k.rate, &k.qdot, want_stiffness, &mut f);
         s.torque[m.rotors[0]] += f[0];
         s.torque[m.rotors[1]] += f[1];
-        let [ex, ey] = m.frame;
         for role in 0..2 {
             if let Some(l) = m.lateral[role] {
-                let (fx, fy) = (f[2 + role], f[4 + role]);
-                s.force[l][0] += fx * ex[0] + fy * ey[0];
-                s.force[l][1] += fx * ex[1] + fy * ey[1];
+                let (fx, fy) = m.to_global(f[2 + role], f[4 + role]);
+                s.force[l][0] += fx;
+                s.force[l][1] += fy;
             }
         }
         out

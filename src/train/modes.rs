@@ -192,12 +192,11 @@ impl GearTrain {
         let mut out = DVector::zeros(self.q_len());
         out[m.rotors[0]] += g[0];
         out[m.rotors[1]] += g[1];
-        let [ex, ey] = m.frame;
         for role in 0..2 {
             if let Some(l) = m.lateral[role] {
-                let (gx, gy) = (g[2 + role], g[4 + role]);
-                out[nr + l] += gx * ex[0] + gy * ey[0];
-                out[nr + nl + l] += gx * ex[1] + gy * ey[1];
+                let (gx, gy) = m.to_global(g[2 + role], g[4 + role]);
+                out[nr + l] += gx;
+                out[nr + nl + l] += gy;
             }
         }
         out

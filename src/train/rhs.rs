@@ -108,6 +108,26 @@ pub(crate) struct Step {
 }
 
 impl Step {
+    /// The child's speed (or deviation) for the parent's `parent` and the edge's rate
+    /// `rate`.
+    #[inline(always)]
+    fn child_value(&self, parent: f64, rate: f64) -> f64 {
+        (self.k * parent + self.s * rate) * self.inv
+    }
+
+    /// The child rotor's drag load at speed `omega`.
+    #[inline(always)]
+    fn drag_at(&self, omega: f64) -> f64 {
+        -(self.drag + self.viscous * omega)
+    }
+
+    /// The edge's relative acceleration from the accelerations of rotors `r[1]` and
+    /// `r[0]`.
+    #[inline(always)]
+    fn edge_acceleration(&self, alpha1: f64, alpha0: f64) -> f64 {
+        self.c[1] * alpha1 - self.c[0] * alpha0
+    }
+
     /// The step of tree edge `e`, whose parent rotor has slot `parent_slot`.
     pub(crate) fn new(
         e: &TreeEdge,
@@ -259,9 +279,9 @@ impl GearTrain {
         omega[0] = omega0;
         torque[0] = -(root.drag_torque + root.viscous_drag * omega0);
         for (i, st) in steps.iter().enumerate() {
-            let w = (st.k * pick_upto(&omega, i, st.parent_slot) + st.s * v[i]) * st.inv;
+            let w = st.child_value(pick_upto(&omega, i, st.parent_slot), v[i]);
             omega[i + 1] = w;
-            torque[i + 1] = -(st.drag + st.viscous * w);
+            torque[i + 1] = st.drag_at(w);
         }
         let mut fx = [0.0; L];
         let mut fy = [0.0; L];
@@ -295,12 +315,10 @@ impl GearTrain {
             // The mesh-frame lateral rates, which only friction reads.
             let mut local = [0.0; 4];
             if friction {
-                let [ex, ey] = m.frame;
                 for role in 0..2 {
                     if let Some(l) = m.lateral[role] {
-                        let (u, w) = (pick(&vx, l), pick(&vy, l));
-                        local[role] = ex[0] * u + ex[1] * w;
-                        local[2 + role] = ey[0] * u + ey[1] * w;
+                        (local[role], local[2 + role]) =
+                            m.to_mesh_frame(pick(&vx, l), pick(&vy, l));
                     }
                 }
             }
@@ -324,13 +342,12 @@ impl GearTrain {
             put_upto(&mut torque, i, st.parent_slot, t);
             if friction {
                 // Friction acts in the mesh frame: its forces turned to the global one.
-                let [ex, ey] = m.frame;
                 for role in 0..2 {
                     if let Some(l) = m.lateral[role] {
-                        let (a, c) = (f[2 + role], f[4 + role]);
-                        let x = pick(&fx, l) + (a * ex[0] + c * ey[0]);
+                        let (gx, gy) = m.to_global(f[2 + role], f[4 + role]);
+                        let x = pick(&fx, l) + gx;
                         put(&mut fx, l, x);
-                        let y = pick(&fy, l) + (a * ex[1] + c * ey[1]);
+                        let y = pick(&fy, l) + gy;
                         put(&mut fy, l, y);
                     }
                 }
@@ -367,7 +384,7 @@ impl GearTrain {
             } else {
                 (a_parent, a_child)
             };
-            dv[i] = st.c[1] * a1 - st.c[0] * a0;
+            dv[i] = st.edge_acceleration(a1, a0);
         }
         for (l, b) in lateral.iter().enumerate() {
             dv[ne + l] = fx[l] * b.inv_mass;
@@ -473,7 +490,7 @@ impl GearTrain {
         };
         for (i, st) in self.steps.iter().enumerate() {
             alpha[st.child] *= st.inv_inertia;
-            dv_rot[i] = st.c[1] * alpha[st.r[1]] - st.c[0] * alpha[st.r[0]];
+            dv_rot[i] = st.edge_acceleration(alpha[st.r[1]], alpha[st.r[0]]);
         }
         for (b, (fx, fy)) in self.lateral.iter().zip(fx.iter_mut().zip(fy.iter_mut())) {
             *fx *= b.inv_mass;
@@ -496,7 +513,6 @@ impl GearTrain {
         fx: &mut [f64],
         fy: &mut [f64],
     ) {
-        let [ex, ey] = m.frame;
         // Global `[X_p, X_g, Y_p, Y_g]` and their rates.
         let mut lat = [0.0; 4];
         let mut lat_v = [0.0; 4];
@@ -526,9 +542,7 @@ impl GearTrain {
         let mut local = [0.0; 4];
         if m.pair.has_friction {
             for role in 0..2 {
-                let (u, w) = (lat_v[role], lat_v[2 + role]);
-                local[role] = ex[0] * u + ex[1] * w;
-                local[2 + role] = ey[0] * u + ey[1] * w;
+                (local[role], local[2 + role]) = m.to_mesh_frame(lat_v[role], lat_v[2 + role]);
             }
         }
         let qdot = [
@@ -546,9 +560,9 @@ impl GearTrain {
         r.torque[rg] += f[1];
         for role in 0..2 {
             if let Some(l) = m.lateral[role] {
-                let (a, c) = (f[2 + role], f[4 + role]);
-                fx[l] += a * ex[0] + c * ey[0];
-                fy[l] += a * ex[1] + c * ey[1];
+                let (gx, gy) = m.to_global(f[2 + role], f[4 + role]);
+                fx[l] += gx;
+                fy[l] += gy;
             }
         }
     }
@@ -568,12 +582,12 @@ impl GearTrain {
         r.torque[self.root] = -(root.drag_torque + root.viscous_drag * omega0);
         for (i, st) in self.steps.iter().enumerate() {
             let (q, v) = (pos[i], vel[i]);
-            let w = (st.k * r.omega[st.parent] + st.s * v) * st.inv;
+            let w = st.child_value(r.omega[st.parent], v);
             r.omega[st.child] = w;
-            r.torque[st.child] = -(st.drag + st.viscous * w);
+            r.torque[st.child] = st.drag_at(w);
             if LOOPS {
-                r.eps[st.child] = (st.k * r.eps[st.parent] + st.s * q) * st.inv;
-                r.eps_rate[st.child] = (st.k * r.eps_rate[st.parent] + st.s * v) * st.inv;
+                r.eps[st.child] = st.child_value(r.eps[st.parent], q);
+                r.eps_rate[st.child] = st.child_value(r.eps_rate[st.parent], v);
             }
         }
     }
