@@ -1,11 +1,11 @@
 //! Work-precision of every adaptive integrator on three pair cases over 0.2 s: the paper
 //! case (1000 rpm, 30 Hz, mu = 0), the same with the paper's friction (mu = 0.06), and a
-//! torque-driven pinion. For rtol 1e-4 ... 1e-9 (atol 1e-12) each point's time (the best
+//! torque-driven pinion. For rtol 1e-3 ... 1e-9 (atol 1e-12) each point's time (the best
 //! of a few runs of `GearPair::simulate`, 20 kHz output), right-hand-side evaluations and
 //! maximum DTE error against a committed DOP853 reference (rtol 1e-12, atol 1e-15): the
 //! DTE at the 4001 output times, little-endian `f64`, in `benches/data/`. Prints the table
-//! and draws the log-log plot (time against error) per case under
-//! `target/geardyn-benches/work_precision/`.
+//! and the fastest point whose error is at most 1e-10 m, and draws the log-log plot (time
+//! against error) per case under `target/geardyn-benches/work_precision/`.
 //!
 //! Run: `cargo bench --bench work_precision` (about a minute on 2 idle cores);
 //! `cargo bench --bench work_precision -- --regenerate` recomputes the references.
@@ -18,7 +18,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const T_END: f64 = 0.2;
-const RTOLS: [f64; 6] = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9];
+const RTOLS: [f64; 7] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9];
+/// The error the comparison is made at: the fastest point below it is reported.
+const TARGET_ERROR: f64 = 1e-10;
 const ATOL: f64 = 1e-12;
 const METHODS: [(&str, Method); 3] = [
     ("DOPRI5", Method::Dopri5),
@@ -69,6 +71,17 @@ fn reference(case: &str, pair: &GearPair, regenerate: bool) -> Vec<f64> {
     std::fs::write(&path, bytes).expect("write the reference");
     println!("wrote {}", path.display());
     dte
+}
+
+/// Solves for half a second before anything is timed: on this kind of machine the first
+/// solves of a process run up to 1.7 times slower (clock and caches warming up), which
+/// would penalise whichever point is measured first.
+fn warm_up(pair: &GearPair) {
+    let sim = Simulation::new(T_END).rtol(1e-6).atol(ATOL);
+    let start = Instant::now();
+    while start.elapsed().as_secs_f64() < 0.5 {
+        std::hint::black_box(pair.simulate(&sim).expect("warm-up run"));
+    }
 }
 
 /// One point of the diagram.
@@ -173,7 +186,9 @@ fn main() {
     println!(
         "work-precision over {T_END} s, atol {ATOL:e}, best of {REPEATS} runs (a shared machine: compare ratios within one run)"
     );
-    for (case, pair) in cases() {
+    let cases = cases();
+    warm_up(&cases[0].1);
+    for (case, pair) in cases {
         let reference = reference(case, &pair, regenerate);
         println!("\n{case} case");
         println!(
@@ -195,6 +210,21 @@ fn main() {
                 );
             }
             series.push((name, points));
+        }
+        let best = series
+            .iter()
+            .flat_map(|(name, points)| points.iter().map(move |p| (*name, p)))
+            .filter(|(_, p)| p.error <= TARGET_ERROR)
+            .min_by(|a, b| a.1.seconds.total_cmp(&b.1.seconds));
+        match best {
+            Some((name, p)) => println!(
+                "fastest at a max DTE error of at most {TARGET_ERROR:e} m: {name} at rtol {:.0e}, {:.2} ms, {} evaluations, {:.1e} m",
+                p.rtol,
+                1e3 * p.seconds,
+                p.evals,
+                p.error
+            ),
+            None => println!("no point reaches a max DTE error of {TARGET_ERROR:e} m"),
         }
         match plot(case, &series) {
             Ok(path) => println!("wrote {}", path.display()),
