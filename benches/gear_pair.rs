@@ -1,4 +1,5 @@
-//! Gear-pair benchmarks: one right-hand-side evaluation, and the paper's idling case
+//! Gear-pair benchmarks: one right-hand-side evaluation (independent calls, and chained
+//! calls that measure its latency), and the paper's idling case
 //! (Table 1, mu = 0, 1000 rpm, A = 1000 rad/s^2, f_e = 30 Hz) for 0.2 s at rtol = 1e-6.
 
 use std::hint::black_box;
@@ -35,6 +36,21 @@ fn rhs(c: &mut Criterion) {
                 black_box(&dy);
             })
         });
+        if name == "mu=0" {
+            // The same evaluation as a solve sees it: each call's state waits for the
+            // previous call's derivative (`y + 0 * f`, which the compiler may not fold),
+            // so consecutive calls cannot overlap and the time is the latency.
+            let mut z = y.clone();
+            group.bench_function("mu=0_chained", |b| {
+                b.iter(|| {
+                    pair.rhs(black_box(0.0123), &z, &mut dy);
+                    for ((zi, yi), di) in z.iter_mut().zip(&y).zip(&dy) {
+                        *zi = yi + 0.0 * di;
+                    }
+                })
+            });
+            black_box(&z);
+        }
     }
     // The same state with the PE stiffness table (the paper case of `paper_case_pe_table`).
     let pe = GearPair::builder()
