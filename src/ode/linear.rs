@@ -37,6 +37,8 @@ pub(crate) struct LinearPart<T> {
     /// Non-zero entries of `L`: (row, column, value).
     entries: Vec<(usize, usize, T)>,
     blocks: Vec<Block<T>>,
+    /// `L`'s diagonal (empty if `L` is zero).
+    diagonal: Vec<T>,
     /// The `c` of the factors held; NaN before the first factorisation.
     factored: T,
 }
@@ -117,11 +119,24 @@ impl<T: Float> LinearPart<T> {
             b.piv = vec![0; m];
             b.rhs = vec![T::zero(); m];
         }
+        let mut diagonal = vec![T::zero(); if entries.is_empty() { 0 } else { n }];
+        for &(r, c, v) in &entries {
+            if r == c {
+                diagonal[r] = v;
+            }
+        }
         LinearPart {
             entries,
             blocks,
+            diagonal,
             factored: T::nan(),
         }
+    }
+
+    /// `L`'s diagonal, `L_ii` (empty if `L` is zero).
+    #[inline]
+    pub fn diagonal(&self) -> &[T] {
+        &self.diagonal
     }
 
     /// Whether `L` is zero (the additive method is then its explicit part alone).

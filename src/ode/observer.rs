@@ -103,7 +103,8 @@ impl<T: Float> Step<'_, T> {
 
     /// Writes the dense-output state at `t` into `out`. The interpolant is valid on
     /// `[t_prev, t]` (outside it extrapolates); at the ends it returns the step's states.
-    /// Its order is 3 for RK4 (cubic Hermite), 4 for DOPRI5 and 7 for DOP853.
+    /// Its order is 3 for RK4 (cubic Hermite), 4 for DOPRI5 and Ark43 (Ark43's stiff
+    /// components, `h |L_ii| > 1`, keep the cubic Hermite interpolant) and 7 for DOP853.
     ///
     /// # Panics
     ///

@@ -38,7 +38,9 @@ pub enum Method<T = f64> {
     /// Kennedy & Carpenter's additive (IMEX) Runge-Kutta ARK4(3)6L\[2\]SA: the system's
     /// [`linear_part`](OdeSystem::linear_part) `L` implicit (L-stable, a factorisation of
     /// `I - h L / 4` per step size), the rest explicit; 4th order with a 3rd-order error
-    /// estimate, cubic Hermite dense output, 6 evaluations per step. Stiff linear terms
+    /// estimate, 6 evaluations per step; a quartic dense output (4th order, one evaluation
+    /// more on the steps where it is used; components with `h |L_ii| > 1` keep the cubic
+    /// Hermite interpolant). Stiff linear terms
     /// (overdamped supports) then no longer bound the step. Without a linear part it is
     /// its explicit half alone.
     Ark43,

@@ -138,9 +138,6 @@ fn dense_output_is_continuous_and_accurate() {
         // RK4's cubic Hermite output at h = 1e-3 is accurate to ~h^4.
         let bound = match method {
             Method::Rk4 { .. } => 1e-9,
-            // Ark43's dense output is the cubic Hermite interpolant, one order below the
-            // 4th-order steps.
-            Method::Ark43 => 10.0 * DENSE_TOL_FACTOR * tol,
             _ => DENSE_TOL_FACTOR * tol,
         };
         assert!(

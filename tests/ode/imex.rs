@@ -1,9 +1,12 @@
 //! The additive method `Ark43` on systems that declare a linear part: its order with the
 //! split in use, stiff linear problems where the explicit methods need `O(stiffness)` steps
-//! and it does not, and events, stop times and dense output on a stiff problem.
+//! and it does not, the order of its dense output and the components where it keeps the
+//! cubic, and events, stop times and dense output on a stiff problem.
 
 use geardyn::IntegrationError;
-use geardyn::ode::{Event, EventAction, Method, Observer, OdeSystem, Sampler, Solver};
+use geardyn::ode::{
+    Control, Event, EventAction, Method, Observer, OdeSystem, Sampler, Solver, Step,
+};
 
 /// Prothero-Robinson `y' = lambda (y - sin t) + cos t` (exact `sin t + (y0 - 0) e^(lambda t)`),
 /// with `lambda y` declared linear, next to `y1' = -y1^2` (exact `1 / (1 + t)`), which is not.
@@ -242,6 +245,175 @@ fn events_stop_times_and_samples_work_on_a_stiff_problem() {
     assert_eq!(t, times);
     for (t, y) in t.iter().zip(&y) {
         assert!((y[0] - osc.exact(*t, 1.0, 0.0)).abs() < 1e-7, "at {t}");
+    }
+}
+
+/// One step: its start and end states and its dense output at [`FRACTIONS`].
+struct Recorded {
+    t0: f64,
+    y0: Vec<f64>,
+    t1: f64,
+    y1: Vec<f64>,
+    dense: [Vec<f64>; 3],
+}
+
+/// Every step of a solve, recorded.
+#[derive(Default)]
+struct Steps {
+    steps: Vec<Recorded>,
+    last: Option<(f64, Vec<f64>)>,
+}
+
+const FRACTIONS: [f64; 3] = [0.25, 0.5, 0.75];
+
+impl Observer for Steps {
+    fn on_step(&mut self, step: &Step<'_>) -> Control {
+        let (t0, y0) = self.last.take().expect("the solve's start is recorded");
+        let (t1, h) = (step.t(), step.t() - step.t_prev());
+        assert_eq!(t0, step.t_prev());
+        let dense = FRACTIONS.map(|s| {
+            let mut out = vec![0.0; step.y().len()];
+            step.dense(t0 + s * h, &mut out);
+            out
+        });
+        self.steps.push(Recorded {
+            t0,
+            y0,
+            t1,
+            y1: step.y().to_vec(),
+            dense,
+        });
+        self.last = Some((t1, step.y().to_vec()));
+        Control::Continue
+    }
+}
+
+/// `Ark43` at the fixed step `t_end / n` from `y0`, every step recorded.
+fn fixed_steps<S: OdeSystem>(sys: &S, y0: [f64; 2], t_end: f64, n: usize) -> Steps {
+    let h = t_end / n as f64;
+    let mut steps = Steps {
+        last: Some((0.0, y0.to_vec())),
+        ..Steps::default()
+    };
+    let sol = Solver::new(Method::Ark43)
+        .rtol(0.5)
+        .atol(1e6)
+        .initial_step(h)
+        .max_step(h)
+        .solve(sys, 0.0, &y0, t_end, &mut steps)
+        .unwrap();
+    assert_eq!(sol.stats.accepted, n);
+    steps
+}
+
+#[test]
+fn the_dense_output_is_of_fourth_order() {
+    // Both components non-stiff (h |lambda| < 1): the dense output's local error, against
+    // the exact solution through each step's start, falls as h^5 (the cubic Hermite
+    // interpolant's as h^4).
+    let sys = ProtheroRobinson { lambda: -3.0 };
+    let local_error = |n: usize| {
+        let mut worst: f64 = 0.0;
+        for Recorded {
+            t0, y0, t1, dense, ..
+        } in &fixed_steps(&sys, [1.0, 1.0], 2.0, n).steps
+        {
+            for (s, y) in FRACTIONS.iter().zip(dense) {
+                let tau = s * (t1 - t0);
+                let exact = [
+                    (t0 + tau).sin() + (y0[0] - t0.sin()) * (sys.lambda * tau).exp(),
+                    y0[1] / (1.0 + y0[1] * tau),
+                ];
+                for i in 0..2 {
+                    worst = worst.max((y[i] - exact[i]).abs());
+                }
+            }
+        }
+        worst
+    };
+    let errors: Vec<f64> = [16, 32, 64].iter().map(|&n| local_error(n)).collect();
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(
+            order > 4.6 && order < 5.6,
+            "local order {order}: {errors:?}"
+        );
+    }
+}
+
+#[test]
+fn a_stiff_component_keeps_the_cubic_hermite_interpolant() {
+    // h |lambda| = 1e4 on component 0: its dense output is the cubic Hermite interpolant on
+    // the step's ends and their derivatives; component 1 (L_11 = 0) has the quartic.
+    let sys = ProtheroRobinson { lambda: -1e5 };
+    let recorded = fixed_steps(&sys, [0.0, 1.0], 1.0, 10);
+    let mut quartic: f64 = 0.0;
+    for Recorded {
+        t0,
+        y0,
+        t1,
+        y1,
+        dense,
+    } in &recorded.steps
+    {
+        let h = t1 - t0;
+        let (mut f0, mut f1) = (vec![0.0; 2], vec![0.0; 2]);
+        sys.rhs(*t0, y0, &mut f0);
+        sys.rhs(*t1, y1, &mut f1);
+        for (s, y) in FRACTIONS.iter().zip(dense) {
+            let hermite = |i: usize| {
+                let (h00, h10) = ((1.0 + 2.0 * s) * (1.0 - s).powi(2), s * (1.0 - s).powi(2));
+                let (h01, h11) = (s * s * (3.0 - 2.0 * s), s * s * (s - 1.0));
+                h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
+            };
+            let scale = y0[0]
+                .abs()
+                .max(h * f0[0].abs())
+                .max(y1[0].abs())
+                .max(h * f1[0].abs());
+            assert!(
+                (y[0] - hermite(0)).abs() <= 1e-13 * scale,
+                "t = {t0} + {s} h: {} against {}",
+                y[0],
+                hermite(0)
+            );
+            quartic = quartic.max((y[1] - hermite(1)).abs());
+        }
+    }
+    assert!(
+        quartic > 1e-6,
+        "the non-stiff component has the cubic: {quartic}"
+    );
+}
+
+/// `y' = -y`, except that `f` is NaN near `t = 0.79`, where no stage of a unit step from
+/// `t = 0` falls but the quartic dense output would evaluate it.
+struct HoleInTime;
+impl OdeSystem for HoleInTime {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&self, t: f64, y: &[f64], f: &mut [f64]) {
+        f[0] = if (t - 0.7887).abs() < 0.01 {
+            f64::NAN
+        } else {
+            -y[0]
+        };
+    }
+}
+
+#[test]
+fn a_non_finite_slope_inside_the_step_leaves_the_cubic() {
+    let out = Solver::new(Method::Ark43)
+        .rtol(0.5)
+        .atol(1e6)
+        .initial_step(1.0)
+        .max_step(1.0)
+        .solve_at(&HoleInTime, 0.0, &[1.0], &[0.5, 1.0])
+        .unwrap();
+    assert_eq!(out.solution.stats.accepted, 1);
+    for (t, y) in out.t.iter().zip(&out.y) {
+        assert!((y[0] - (-t).exp()).abs() < 1e-2, "at {t}: {}", y[0]);
     }
 }
 
