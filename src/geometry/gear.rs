@@ -62,7 +62,7 @@ const MIN_TEETH: u32 = 5;
 /// teeth a simulation of milliseconds needs millions of stops (and the largest gears built
 /// have a few thousand teeth).
 const MAX_TEETH: u32 = 10_000;
-/// Smallest and largest module accepted [m]: 1 um to 10 m, beyond any gear made.
+/// Smallest and largest module accepted \[m\]: 1 um to 10 m, beyond any gear made.
 const MODULE_RANGE: (f64, f64) = (1e-6, 10.0);
 
 impl GearGeometry {

@@ -1,4 +1,4 @@
-//! The one Runge-Kutta engine: runs any [`Tableau`] on flat, preallocated buffers.
+//! The one Runge-Kutta engine: runs any [`Tableau`](super::tableau::Tableau) on flat, preallocated buffers.
 //!
 //! The engine takes single steps, estimates their error with Hairer's norm, and builds the
 //! dense output on demand; the loop around it (step-size decisions, stop times, events,

@@ -47,7 +47,7 @@ impl GearPair {
     /// | [`stiffness`](GearPairBuilder::stiffness) | [`RectangularStiffness`] on the pair's geometry with `K_d = 10.3e8`, `K_s = 6.2e8` N/m |
     /// | [`contact`](GearPairBuilder::contact) | [`DionContact::paper`]: eta = 20 um, eps = 1 um, Delta = 4/3, C_m = 67 N s/m |
     /// | [`friction`](GearPairBuilder::friction) | [`CoulombFriction::paper`]: mu = 0.06, regularized sign |
-    /// | [`load_sharing`](GearPairBuilder::load_sharing) | [`LinearRampSharing`](crate::friction::LinearRampSharing) |
+    /// | [`load_sharing`](GearPairBuilder::load_sharing) | [`LinearRampSharing`] |
     /// | [`inertia`](GearPairBuilder::inertia) | J_p = 4.3659e-4, J_g = 8.3602e-3 kg m^2 |
     /// | [`masses`](GearPairBuilder::masses) | m_p = 0.96, m_g = 2.88 kg |
     /// | [`bearing_stiffness`](GearPairBuilder::bearing_stiffness) | 6.56e7 N/m in all four directions |

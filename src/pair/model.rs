@@ -63,7 +63,7 @@ pub struct GearPair {
     /// Pinion angles in `[0, period)` at which each flank's force law jumps: the stiffness
     /// model's jumps, and with friction the entry and exit of tooth pairs.
     pub(crate) jumps: [Vec<f64>; 2],
-    /// The mesh angle `theta_m` [rad], the period of `jumps`.
+    /// The mesh angle `theta_m` \[rad\], the period of `jumps`.
     pub(crate) period: f64,
     /// `[1 / J_p, 1 / J_g]`, `[1 / m_p, 1 / m_g]` and `1 / R_gb`: multiplications instead
     /// of divisions on the hot path.

@@ -57,7 +57,7 @@ pub(crate) fn header(len: usize, descrs: &[&str]) -> Vec<u8> {
 impl Response {
     /// Writes the response as a NumPy `.npy` file: a structured array of
     /// [`len`](Response::len) records whose fields are the columns of
-    /// [`COLUMN_NAMES`](super::COLUMN_NAMES), in that order, `<f8` each but `contact`
+    /// [`COLUMN_NAMES`], in that order, `<f8` each but `contact`
     /// (`|i1`, the code of [`ContactState::code`]). Creates the file's directory if needed.
     ///
     /// ```python

@@ -5,7 +5,7 @@ use crate::error::{Error, Result};
 use crate::geometry::{Flank, GearGeometry};
 use crate::numerics::PeriodicTable;
 
-/// Largest static transmission error accepted [m].
+/// Largest static transmission error accepted \[m\].
 const MAX_TE: f64 = 1e-3;
 
 fn te_problem(v: f64) -> Option<&'static str> {
