@@ -16,11 +16,12 @@
 //! plus a term `c4 s^2 (1 - s)^2` (`s` the fraction of the step), which leaves the ends and
 //! their slopes alone and makes the slope at [`S_DENSE`] equal to `f` evaluated there, at
 //! the cubic's state: one evaluation more on each step whose dense output is used. The
-//! cubic's local error is `O(h^4)`, the quartic's `O(h^5)`, the steps' own order; on a
-//! free-flight step of the gear pair (1.2 ms) that makes the samples' DTE error 8-12 times
-//! smaller. A component with `h |L_ii| > 1` keeps the cubic: there the slope at an interior
-//! point is dominated by the stiff term acting on the cubic's own error, and correcting
-//! with it would amplify that error instead of removing it.
+//! cubic's local error is `O(h^4)`, the quartic's `O(h^5)`, the steps' own order; on the gear
+//! pair's long free-flight steps that makes the samples' DTE error about ten times smaller at
+//! rtol 1e-4 to 1e-6 (docs/performance.md). A component with `h |L_ii| > 1` keeps the cubic:
+//! there the slope at an interior point is dominated by the stiff term acting on the cubic's
+//! own error, and correcting with it can amplify that error instead of removing it. If every
+//! component keeps the cubic, the extra evaluation is not made.
 //!
 //! Coefficients: C. A. Kennedy, M. H. Carpenter, "Additive Runge-Kutta schemes for
 //! convection-diffusion-reaction equations", Appl. Numer. Math. 44 (2003) 139-181,
@@ -362,14 +363,19 @@ impl<T: Float> Stepper<T> for Ark<T> {
             ym[i] = y[i] + sd * (ydiff + sd1 * (bspl + sd * c3i));
             dm[i] = ydiff + slope1 * bspl + slope3 * c3i;
         }
-        sys.rhs(t + sd * h, ym, &mut self.f_dense);
-        // The slope of `s^2 (1 - s)^2` at `S_DENSE`.
-        let bubble = cst::<T>(2.0) * sd * sd1 * slope1;
         // A stiff component keeps the cubic (module docs), and so does one whose `f` is not
         // finite at the cubic's state: the step's own values were, and the output stays so.
         let diag = self.lin.diagonal();
+        let stiff = |i: usize| !diag.is_empty() && h.abs() * diag[i].abs() > T::one();
+        if (0..n).all(stiff) {
+            c4.iter_mut().for_each(|c| *c = T::zero());
+            return 0;
+        }
+        sys.rhs(t + sd * h, ym, &mut self.f_dense);
+        // The slope of `s^2 (1 - s)^2` at `S_DENSE`.
+        let bubble = cst::<T>(2.0) * sd * sd1 * slope1;
         for i in 0..n {
-            let stiff = !diag.is_empty() && h.abs() * diag[i].abs() > T::one();
+            let stiff = stiff(i);
             let c = (h * self.f_dense[i] - dm[i]) / bubble;
             c4[i] = if stiff || !c.is_finite() {
                 T::zero()

@@ -159,7 +159,7 @@ impl<T: Float> Step<'_, T> {
 ///
 /// impl Observer for Counter {
 ///     fn needs_dense(&self, _t_prev: f64, _t: f64) -> bool {
-///         false // no interpolation wanted: saves DOP853 three evaluations a step
+///         false // no interpolation wanted: saves DOP853 three evaluations a step, Ark43 one
 ///     }
 ///     fn on_step(&mut self, _step: &Step<'_>) -> Control {
 ///         self.steps += 1;
@@ -173,7 +173,8 @@ impl<T: Float> Step<'_, T> {
 pub trait Observer<T = f64> {
     /// Whether [`on_step`](Observer::on_step) will use the dense output of the step from
     /// `t_prev` to `t`. Default `true`; returning `false` saves DOP853 three right-hand-side
-    /// evaluations on that step (DOPRI5 and RK4 build it at no evaluation cost).
+    /// evaluations on that step and Ark43 one (DOPRI5 and RK4 build it at no evaluation
+    /// cost).
     fn needs_dense(&self, _t_prev: T, _t: T) -> bool {
         true
     }

@@ -418,6 +418,10 @@ impl OdeSystem<f32> for DecayF32 {
     fn rhs(&self, _t: f32, y: &[f32], f: &mut [f32]) {
         f[0] = -y[0];
     }
+    fn linear_part(&self, l: &mut [f32]) -> bool {
+        l[0] = -1.0;
+        true
+    }
 }
 
 #[test]
@@ -434,5 +438,19 @@ fn runs_in_f32() {
             .solve(&DecayF32, 0.0, &[1.0], 1.0, &mut ())
             .unwrap();
         assert!((sol.y[0] - (-1.0f32).exp()).abs() < 1e-4);
+        // The dense output in f32 (Ark43's quartic with the linear part above).
+        let times = [0.1f32, 0.25, 0.5, 0.75];
+        let out = Solver::new(method)
+            .rtol(1e-5)
+            .atol(1e-6)
+            .solve_at(&DecayF32, 0.0, &[1.0], &times)
+            .unwrap();
+        for (t, y) in out.t.iter().zip(&out.y) {
+            assert!(
+                (y[0] - (-t).exp()).abs() < 1e-4,
+                "{method:?} at {t}: {}",
+                y[0]
+            );
+        }
     }
 }

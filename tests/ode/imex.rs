@@ -341,13 +341,11 @@ fn the_dense_output_is_of_fourth_order() {
     }
 }
 
-#[test]
-fn a_stiff_component_keeps_the_cubic_hermite_interpolant() {
-    // h |lambda| = 1e4 on component 0: its dense output is the cubic Hermite interpolant on
-    // the step's ends and their derivatives; component 1 (L_11 = 0) has the quartic.
-    let sys = ProtheroRobinson { lambda: -1e5 };
-    let recorded = fixed_steps(&sys, [0.0, 1.0], 1.0, 10);
-    let mut quartic: f64 = 0.0;
+/// Per component, the largest departure of the dense output from the cubic Hermite
+/// interpolant on each step's ends and their derivatives, relative to the step's scale
+/// (the largest of `|y|` and `h |f|` at its ends).
+fn departure_from_hermite(sys: &ProtheroRobinson, recorded: &Steps) -> [f64; 2] {
+    let mut worst = [0.0f64; 2];
     for Recorded {
         t0,
         y0,
@@ -361,29 +359,76 @@ fn a_stiff_component_keeps_the_cubic_hermite_interpolant() {
         sys.rhs(*t0, y0, &mut f0);
         sys.rhs(*t1, y1, &mut f1);
         for (s, y) in FRACTIONS.iter().zip(dense) {
-            let hermite = |i: usize| {
-                let (h00, h10) = ((1.0 + 2.0 * s) * (1.0 - s).powi(2), s * (1.0 - s).powi(2));
-                let (h01, h11) = (s * s * (3.0 - 2.0 * s), s * s * (s - 1.0));
-                h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
-            };
-            let scale = y0[0]
-                .abs()
-                .max(h * f0[0].abs())
-                .max(y1[0].abs())
-                .max(h * f1[0].abs());
-            assert!(
-                (y[0] - hermite(0)).abs() <= 1e-13 * scale,
-                "t = {t0} + {s} h: {} against {}",
-                y[0],
-                hermite(0)
-            );
-            quartic = quartic.max((y[1] - hermite(1)).abs());
+            let (h00, h10) = ((1.0 + 2.0 * s) * (1.0 - s).powi(2), s * (1.0 - s).powi(2));
+            let (h01, h11) = (s * s * (3.0 - 2.0 * s), s * s * (s - 1.0));
+            for i in 0..2 {
+                let hermite = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
+                let scale = y0[i]
+                    .abs()
+                    .max(h * f0[i].abs())
+                    .max(y1[i].abs())
+                    .max(h * f1[i].abs());
+                worst[i] = worst[i].max((y[i] - hermite).abs() / scale);
+            }
         }
     }
-    assert!(
-        quartic > 1e-6,
-        "the non-stiff component has the cubic: {quartic}"
-    );
+    worst
+}
+
+#[test]
+fn a_stiff_component_keeps_the_cubic_hermite_interpolant() {
+    // Component 0 has L_00 = lambda, component 1 (L_11 = 0) always the quartic. With
+    // h |lambda| = 1e4 and 1.5 component 0 keeps the cubic Hermite interpolant; with
+    // h |lambda| = 0.8 it has the quartic too.
+    for (lambda, n, cubic) in [(-1e5, 10, true), (-15.0, 10, true), (-8.0, 10, false)] {
+        let sys = ProtheroRobinson { lambda };
+        let worst = departure_from_hermite(&sys, &fixed_steps(&sys, [0.5, 1.0], 1.0, n));
+        if cubic {
+            assert!(worst[0] <= 1e-13, "lambda = {lambda}: {worst:?}");
+        } else {
+            assert!(worst[0] > 1e-6, "lambda = {lambda}: {worst:?}");
+        }
+        assert!(worst[1] > 1e-6, "lambda = {lambda}: {worst:?}");
+    }
+}
+
+/// `ForcedDecay` counting its evaluations.
+struct Counting {
+    inner: ForcedDecay,
+    calls: std::cell::Cell<usize>,
+}
+impl OdeSystem for Counting {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn rhs(&self, t: f64, y: &[f64], f: &mut [f64]) {
+        self.calls.set(self.calls.get() + 1);
+        self.inner.rhs(t, y, f);
+    }
+    fn linear_part(&self, l: &mut [f64]) -> bool {
+        self.inner.linear_part(l)
+    }
+}
+
+#[test]
+fn the_dense_outputs_evaluations_are_counted() {
+    // One component stiff on the steps, one not: the dense output evaluates f on every
+    // step that has a sample; the statistics count every call.
+    let sys = Counting {
+        inner: ForcedDecay { lambda: -1e4 },
+        calls: std::cell::Cell::new(0),
+    };
+    let times: Vec<f64> = (1..=200).map(|i| 0.01 * i as f64).collect();
+    let out = Solver::new(Method::Ark43)
+        .rtol(1e-6)
+        .atol(1e-9)
+        .solve_at(&sys, 0.0, &[1.0, 1.0], &times)
+        .unwrap();
+    assert_eq!(out.solution.stats.rhs_evals, sys.calls.get());
+    let exact = |t: f64| sys.inner.exact(t, [1.0, 1.0]);
+    for (t, y) in out.t.iter().zip(&out.y) {
+        assert!((y[1] - exact(*t)[1]).abs() < 1e-8, "at {t}");
+    }
 }
 
 /// `y' = -y`, except that `f` is NaN near `t = 0.79`, where no stage of a unit step from
