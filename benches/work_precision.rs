@@ -19,7 +19,8 @@ use std::time::Instant;
 
 const T_END: f64 = 0.2;
 const RTOLS: [f64; 7] = [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9];
-/// The error the comparison is made at: the fastest point below it is reported.
+/// The error at which docs/performance.md compares the methods: the fastest point at or
+/// below it is reported.
 const TARGET_ERROR: f64 = 1e-10;
 const ATOL: f64 = 1e-12;
 const METHODS: [(&str, Method); 3] = [

@@ -375,9 +375,8 @@ impl<T: Float> Stepper<T> for Ark<T> {
         // The slope of `s^2 (1 - s)^2` at `S_DENSE`.
         let bubble = cst::<T>(2.0) * sd * sd1 * slope1;
         for i in 0..n {
-            let stiff = stiff(i);
             let c = (h * self.f_dense[i] - dm[i]) / bubble;
-            c4[i] = if stiff || !c.is_finite() {
+            c4[i] = if stiff(i) || !c.is_finite() {
                 T::zero()
             } else {
                 c
